@@ -1,6 +1,6 @@
 """Benchmark: the comfort map (a_rms and N_MV at three points, 1,000 speeds, rtol 1e-4).
 
-Compares railride.ride.ride_comfort — Hp± solved once on nested grids shared by every
+Compares railride.pipeline.ride.ride_comfort — Hp± solved once on nested grids shared by every
 speed, vectorised over frequency and speed, adaptive grid — against a straightforward
 implementation measured in the same run: for every speed and every point of a fixed fine
 grid, assemble and solve the two 4×4 systems (eqs 37–38), form the response at the three
@@ -22,12 +22,12 @@ import time
 import numpy as np
 from scipy.integrate import simpson
 
-from railride.comfort import nmv_gaussian_quantile
-from railride.matrices import assemble_model
-from railride.ride import ride_comfort
-from railride.track import track_spectrum
-from railride.vehicle import preset
-from railride.weighting import weighting_response
+from railride.comfort.measures import nmv_gaussian_quantile
+from railride.comfort.weighting import weighting_response
+from railride.model.assembly import assemble_model
+from railride.model.vehicle import preset
+from railride.pipeline.ride import ride_comfort
+from railride.track.registry import track_spectrum
 
 
 def straightforward(vehicle, speeds, n_points):

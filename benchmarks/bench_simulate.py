@@ -1,9 +1,9 @@
-"""Benchmark of railride.simulate against two straightforward implementations.
+"""Benchmark of railride.timedomain.simulate against two straightforward implementations.
 
 Run:  PYTHONPATH=src /work/venv/bin/python benchmarks/bench_simulate.py [--help]
 
-1. railride.simulate on the preset coach at 200 km/h, fs = 200 Hz, a 300 s record over a
-   synthetic ORE B176 "high quality" profile (railride.synthetic), including the track
+1. railride.timedomain.simulate on the preset coach at 200 km/h, fs = 200 Hz, a 300 s record over a
+   synthetic ORE B176 "high quality" profile (railride.track.profile), including the track
    evaluation and the default run-in. Prints simulated seconds per wall second (the
    brief asks for >= 500).
 2. A Python-loop time stepper with the same exact cubic-Hermite-input discretisation but
@@ -25,15 +25,19 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from railride.filtering import ANTISYMMETRIC_MODE_SIGNS, SYMMETRIC_MODE_SIGNS, axle_positions
-from railride.matrices import assemble_model
-from railride.simulate import default_run_in, simulate, state_space
-from railride.vehicle import preset
+from railride.frequency.geometric_filter import (
+    ANTISYMMETRIC_MODE_SIGNS,
+    SYMMETRIC_MODE_SIGNS,
+    axle_positions,
+)
+from railride.model.assembly import assemble_model
+from railride.model.vehicle import preset
+from railride.timedomain.simulate import default_run_in, simulate, state_space
 
 
 def make_profile(length_m: float, seed: int):
-    from railride.synthetic import synthesize_profile
-    from railride.track import track_spectrum
+    from railride.track.profile import synthesize_profile
+    from railride.track.registry import track_spectrum
 
     return synthesize_profile(track_spectrum("ore-b176-high"), length_m, seed=seed)
 

@@ -1,6 +1,6 @@
 import pytest
 
-from railride.vehicle import preset
+from railride.model.vehicle import preset
 
 
 @pytest.fixture

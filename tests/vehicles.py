@@ -2,7 +2,7 @@
 
 import dataclasses
 
-from railride.vehicle import preset
+from railride.model.vehicle import preset
 
 
 def variants():

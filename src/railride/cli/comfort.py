@@ -9,14 +9,14 @@ import click
 import numpy as np
 
 from railride.cli import common
-from railride.output import write_csv
-from railride.response import partial_response
-from railride.ride import ride_comfort
-from railride.spectra import acceleration_psd
-from railride.sweep import parameter_sweep
-from railride.track import track_spectrum
+from railride.frequency.psd import acceleration_psd
+from railride.frequency.response import partial_response
+from railride.io.files import write_csv
+from railride.model.vehicle import SCHEMA
+from railride.pipeline.ride import ride_comfort
+from railride.pipeline.sweep import parameter_sweep
+from railride.track.registry import track_spectrum
 from railride.units import to_si
-from railride.vehicle import SCHEMA
 
 
 @click.command()

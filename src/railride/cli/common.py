@@ -9,8 +9,8 @@ from pathlib import Path
 import click
 import numpy as np
 
+from railride.model.vehicle import Vehicle, vehicle_or_preset
 from railride.units import kmh_to_m_s
-from railride.vehicle import Vehicle, vehicle_or_preset
 
 
 def one_line(text: str) -> str:

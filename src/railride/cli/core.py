@@ -9,11 +9,11 @@ import click
 import numpy as np
 
 from railride.cli import common
-from railride.matrices import assemble_model, derived_parameters
-from railride.modal import modal_analysis
-from railride.output import safe_output, write_csv
-from railride.response import partial_response
-from railride.vehicle import SCHEMA, preset_text
+from railride.frequency.response import partial_response
+from railride.io.files import safe_output, write_csv
+from railride.model.assembly import assemble_model, derived_parameters
+from railride.model.modal import modal_analysis
+from railride.model.vehicle import SCHEMA, preset_text
 
 
 @click.command()

@@ -8,8 +8,8 @@ import click
 import numpy as np
 
 from railride.cli import common
-from railride.report import write_report
-from railride.track import TRACK_NAMES
+from railride.report.build import write_report
+from railride.track.registry import TRACK_NAMES
 
 DEFAULT_SPEEDS_KMH = "20:300:10"
 """Default comfort sweep on the command line [km/h]."""

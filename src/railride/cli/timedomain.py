@@ -1,10 +1,11 @@
 """Time-domain commands: ``simulate`` (a run over a synthetic track) and ``evaluate``.
 
 ``simulate`` draws a seeded synthetic profile from a track spectrum
-(:func:`railride.synthetic.synthesize_profile`) long enough not to repeat over the run
-(run-in included) and integrates the vehicle over it (:func:`railride.simulate.simulate`);
-``evaluate`` reads a CSV record (:mod:`railride.measured`) and prints the EN 12299,
-Sperling and ISO 2631-1 measures (:func:`railride.evaluate.evaluate_acceleration`).
+(:func:`railride.track.profile.synthesize_profile`) long enough not to repeat over the run
+(run-in included) and integrates the vehicle over it
+(:func:`railride.timedomain.simulate.simulate`);
+``evaluate`` reads a CSV record (:mod:`railride.io.records`) and prints the EN 12299,
+Sperling and ISO 2631-1 measures (:func:`railride.timedomain.evaluate.evaluate_acceleration`).
 """
 
 from __future__ import annotations
@@ -20,11 +21,12 @@ import click
 import numpy as np
 
 from railride.cli import common
-from railride.measured import AXES, SIMULATION_COLUMNS, evaluate_file
-from railride.output import write_csv
-from railride.simulate import default_run_in, simulate
-from railride.synthetic import synthesize_profile
-from railride.track import DEFAULT_WAVELENGTH_BAND_M, track_spectrum
+from railride.io.files import write_csv
+from railride.io.records import AXES, SIMULATION_COLUMNS, evaluate_file
+from railride.timedomain.simulate import default_run_in, simulate
+from railride.track.profile import synthesize_profile
+from railride.track.registry import track_spectrum
+from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M
 
 PROFILE_MARGIN_M = 1.0
 """Extra profile length beyond the axles' first and last positions [m]."""

@@ -1,0 +1,173 @@
+"""Carbody response to random track irregularities: PSDs and RMS (eqs 63–68 of [1]).
+
+PSD conventions. The paper writes variances as (1/π)∫₀^∞ G(ω) dω with G in m²/(rad/s)
+(eq 68; DESIGN.md). railride reports response spectra as the engineer's one-sided PSD per
+hertz, Gᶠ(f) = 2·G(ω = 2πf), so that variance = ∫₀^∞ Gᶠ df: since dω = 2π df,
+(1/π)∫G dω = ∫2G df. :func:`one_sided_per_hz` is the one place that converts.
+
+The track's temporal PSD is G(ω) = S(ω/V)/V (eq 64; eq 63 drops the 1/V), evaluated by
+:meth:`railride.track.spectra.TrackSpectrum.spatial_psd` at Ω = ω/V.
+
+References
+----------
+.. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
+   8(4) (2015) 24-31.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from railride.errors import AccuracyWarning
+from railride.frequency.geometric_filter import check_speed
+from railride.frequency.response import CarbodyResponse
+from railride.track.spectra import TrackSpectrum, spatial_to_temporal_psd
+
+
+def one_sided_per_hz(psd_rad_s: ArrayLike) -> np.ndarray:
+    """Convert a PSD from the paper's convention to one-sided per hertz.
+
+    Gᶠ(f) = 2·G(ω), because (1/π)∫₀^∞ G dω = ∫₀^∞ 2G df (eq 68 of [1]).
+
+    Parameters
+    ----------
+    psd_rad_s : array_like
+        G(ω) with variance (1/π)∫₀^∞ G dω [unit² /(rad/s)].
+
+    Returns
+    -------
+    numpy.ndarray
+        Gᶠ(f) with variance ∫₀^∞ Gᶠ df [unit²/Hz].
+    """
+    return 2.0 * np.asarray(psd_rad_s, dtype=float)
+
+
+def track_temporal_psd(track: TrackSpectrum, frequency_hz: ArrayLike,
+                       speed_m_s: ArrayLike) -> np.ndarray:
+    """Temporal PSD of the irregularity seen by the vehicle, G(ω) = S(ω/V)/V (eq 64 of [1]).
+
+    Vectorised over speed: returns shape ``speed.shape + (nf,)``. At ω = 0 a spectrum
+    that diverges there (FRA: S ∝ Ω⁻²) gives ``inf``; the acceleration PSD handles it.
+
+    Parameters
+    ----------
+    track : TrackSpectrum
+        Spatial PSD S(Ω) [m²/(rad/m)], paper convention.
+    frequency_hz : array_like
+        Frequencies [Hz].
+    speed_m_s : float or array_like
+        Speed(s) V [m/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        G(ω) [m²/(rad/s)], variance (1/π)∫₀^∞ G dω.
+    """
+    v = check_speed(speed_m_s)[..., None]
+    omega = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    wavenumber = omega / v
+    with warnings.catch_warnings():
+        # The fitted spectra are evaluated wherever the band needs them; the pipeline
+        # reports the covered wavenumber range itself (see track_wavenumber_warning).
+        warnings.simplefilter("ignore", AccuracyWarning)
+        with np.errstate(divide="ignore"):
+            return spatial_to_temporal_psd(track.spatial_psd(wavenumber), v)
+
+
+def track_wavenumber_warning(track: TrackSpectrum, band_hz: tuple[float, float],
+                             speed_m_s: np.ndarray) -> None:
+    """Warn once if the band maps to wavenumbers outside the spectrum's source range."""
+    rng = track.wavenumber_range_rad_m
+    if rng is None:
+        return
+    lo = 2 * np.pi * band_hz[0] / np.max(speed_m_s)
+    hi = 2 * np.pi * band_hz[1] / np.min(speed_m_s)
+    # Below the range the acceleration PSD (∝ ω⁴) is negligible; only warn when the band
+    # needs wavenumbers the spectrum does not cover at the top or reaches well inside.
+    if hi > rng[1] or (lo < rng[0] and band_hz[0] > 0):
+        warnings.warn(
+            f"track spectrum {track.name!r} is defined for {rng[0]:.3g}..{rng[1]:.3g} rad/m "
+            f"(wavelengths {2 * np.pi / rng[1]:.3g}..{2 * np.pi / rng[0]:.3g} m); the band "
+            f"{band_hz[0]:g}..{band_hz[1]:g} Hz at these speeds needs "
+            f"{lo:.3g}..{hi:.3g} rad/m, so part of the result extrapolates the spectrum",
+            AccuracyWarning, stacklevel=3)
+
+
+@dataclass(frozen=True)
+class ResponseSpectra:
+    """Carbody displacement and acceleration PSDs (eqs 65–67 of [1]), one-sided per Hz.
+
+    Arrays have shape ``(npts,) + speed.shape + (nf,)``.
+
+    Attributes
+    ----------
+    frequency_hz : numpy.ndarray
+        Frequency grid [Hz].
+    speed_m_s : numpy.ndarray
+        Speed(s) [m/s].
+    x_m : numpy.ndarray
+        Abscissae of the points from the rear end [m].
+    point_names : tuple of str
+        Names of the points ("centre", "bogie1", "bogie2", "x<m>").
+    track_psd_m2_hz : numpy.ndarray
+        One-sided temporal PSD of the irregularity, shape ``speed.shape + (nf,)`` [m²/Hz].
+    displacement_psd_m2_hz : numpy.ndarray
+        |Hc|²·Gᶠ (eqs 65–66) [m²/Hz].
+    acceleration_psd_m2_s4_hz : numpy.ndarray
+        ω⁴|Hc|²·Gᶠ (eq 67) [(m s⁻²)²/Hz].
+    """
+
+    frequency_hz: np.ndarray
+    speed_m_s: np.ndarray
+    x_m: np.ndarray
+    point_names: tuple[str, ...]
+    track_psd_m2_hz: np.ndarray
+    displacement_psd_m2_hz: np.ndarray
+    acceleration_psd_m2_s4_hz: np.ndarray
+
+
+def reference_points(response: CarbodyResponse, x_m: ArrayLike = ()
+                     ) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Abscissae and names of the centre, the two bogie points and any extra ``x_m`` [m]."""
+    length = response.model.vehicle.carbody.length
+    l1, l2 = response.model.bogie_abscissae
+    extra = np.atleast_1d(np.asarray(x_m, dtype=float))
+    x = np.concatenate([[length / 2, l1, l2], extra])
+    names = ("centre", "bogie1", "bogie2", *(f"x{v:g}" for v in extra))
+    return x, names
+
+
+def acceleration_psd(response: CarbodyResponse, track: TrackSpectrum,
+                     x_m: ArrayLike = ()) -> ResponseSpectra:
+    """Displacement and acceleration PSDs at the reference points (eqs 65–67 of [1]).
+
+    Parameters
+    ----------
+    response : CarbodyResponse
+        Response functions at one or more speeds.
+    track : TrackSpectrum
+        The track irregularity spectrum.
+    x_m : array_like, optional
+        Extra abscissae from the rear end [m].
+
+    Returns
+    -------
+    ResponseSpectra
+    """
+    x, names = reference_points(response, x_m)
+    f = response.frequency_hz
+    g = one_sided_per_hz(track_temporal_psd(track, f, response.speed_m_s))
+    h2 = np.abs(response.at(x)) ** 2
+    with np.errstate(invalid="ignore"):
+        disp = h2 * g
+    omega4 = (2 * np.pi * f) ** 4
+    with np.errstate(invalid="ignore"):
+        acc = np.where(omega4 > 0, omega4 * disp, 0.0)  # ω⁴G → 0 at ω = 0 for S = O(Ω⁻²)
+    return ResponseSpectra(frequency_hz=f, speed_m_s=response.speed_m_s, x_m=x,
+                           point_names=names, track_psd_m2_hz=g,
+                           displacement_psd_m2_hz=disp, acceleration_psd_m2_s4_hz=acc)

@@ -1,0 +1,436 @@
+"""The vehicle description: parameters, validation, TOML files and the built-in preset.
+
+A vehicle is described by four groups of parameters that mirror the TOML schema:
+``[carbody]``, ``[bogie]``, ``[secondary]`` (per bogie: two vertical springs and two
+longitudinal links) and ``[primary]`` (per axle: two springs). Per-side values are given,
+as in Dumitriu [1] §2: one secondary spring is kzc, one longitudinal link kxc, one primary
+spring kzb. Internally every value is SI; files may give strings with units
+(``"300 kN/m"``), converted by :func:`railride.units.to_si` and checked for dimension.
+
+The carbody's bending is given either by its stiffness EI or by its first bending
+frequency, and its structural damping either by µI or by the damping ratio of the first
+bending mode; the object stores EI and µI and derives the rest.
+
+The preset ``coach`` is a representative passenger coach made up for railride's examples
+and tests; it is not taken from a publication.
+
+References
+----------
+.. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
+   8(4) (2015) 24-31.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal
+
+from railride.errors import ParameterError, VehicleFileError, describe
+from railride.model import beam
+from railride.units import to_si
+
+Rule = Literal["positive", "non-negative", "any"]
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """One key of the vehicle schema."""
+
+    key: str
+    unit: str
+    rule: Rule
+    symbol: str
+    description: str
+
+
+SCHEMA: dict[str, tuple[FieldSpec, ...]] = {
+    "carbody": (
+        FieldSpec("mass", "kg", "positive", "mc", "carbody mass"),
+        FieldSpec("pitch_inertia", "kg*m**2", "positive", "Jc", "carbody pitch inertia"),
+        FieldSpec("length", "m", "positive", "L", "carbody (beam) length"),
+        FieldSpec("bogie_semi_spacing", "m", "positive", "ac",
+                  "half the distance between the bogie pivots"),
+        FieldSpec("bending_stiffness", "N*m**2", "positive", "EI", "beam bending stiffness"),
+        FieldSpec("first_bending_frequency", "Hz", "positive", "f2",
+                  "first (symmetric) bending frequency"),
+        FieldSpec("bending_damping", "N*m**2*s", "non-negative", "µI",
+                  "beam structural (Kelvin-Voigt) damping"),
+        FieldSpec("first_bending_damping_ratio", "dimensionless", "non-negative", "ζ2",
+                  "damping ratio of the first bending mode"),
+    ),
+    "bogie": (
+        FieldSpec("mass", "kg", "positive", "mb", "bogie frame mass"),
+        FieldSpec("pitch_inertia", "kg*m**2", "positive", "Jb", "bogie pitch inertia"),
+        FieldSpec("semi_wheelbase", "m", "positive", "ab", "half the bogie wheelbase"),
+    ),
+    "secondary": (
+        FieldSpec("vertical_stiffness", "N/m", "positive", "kzc", "one vertical spring"),
+        FieldSpec("vertical_damping", "N*s/m", "non-negative", "czc", "one vertical damper"),
+        FieldSpec("longitudinal_stiffness", "N/m", "positive", "kxc", "one longitudinal link"),
+        FieldSpec("longitudinal_damping", "N*s/m", "non-negative", "cxc",
+                  "one longitudinal link damping"),
+        FieldSpec("link_height_carbody", "m", "any", "hc",
+                  "link below the carbody neutral fibre"),
+        FieldSpec("link_height_bogie", "m", "any", "hb",
+                  "link above the bogie centre of gravity (may be negative)"),
+    ),
+    "primary": (
+        FieldSpec("vertical_stiffness", "N/m", "positive", "kzb", "one primary spring"),
+        FieldSpec("vertical_damping", "N*s/m", "non-negative", "czb", "one primary damper"),
+    ),
+}
+"""The TOML schema: section → keys, SI unit, admissible range, paper symbol."""
+
+EITHER_OR = {
+    "carbody": (("bending_stiffness", "first_bending_frequency"),
+                ("bending_damping", "first_bending_damping_ratio")),
+}
+"""Pairs of keys of which exactly one must be given."""
+
+
+def _check_value(field: str, value: float, rule: Rule, unit: str) -> float:
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ParameterError(f"{field} = {describe(value)}: expected a number [{unit}]")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"{field} = {describe(value)}: expected a finite number [{unit}]")
+    if rule == "positive" and value <= 0.0:
+        raise ParameterError(f"{field} = {describe(value)}: expected a positive value [{unit}]")
+    if rule == "non-negative" and value < 0.0:
+        raise ParameterError(
+            f"{field} = {describe(value)}: expected a non-negative value [{unit}]"
+        )
+    return value
+
+
+def _spec(section: str, key: str) -> FieldSpec:
+    return next(s for s in SCHEMA[section] if s.key == key)
+
+
+def _validate_fields(obj: object, section: str) -> None:
+    for f in dataclasses.fields(obj):  # type: ignore[arg-type]
+        spec = _spec(section, f.name)
+        _check_value(f"{section}.{f.name}", getattr(obj, f.name), spec.rule, spec.unit)
+
+
+@dataclass(frozen=True)
+class Carbody:
+    """Carbody parameters, as an Euler–Bernoulli free-free beam (§2 of [1]).
+
+    Attributes
+    ----------
+    mass : float
+        mc [kg].
+    pitch_inertia : float
+        Jc, about the transverse axis through the centre of gravity [kg m²].
+    length : float
+        L [m].
+    bogie_semi_spacing : float
+        ac; bogie 1 (leading) at x = L/2 + ac, bogie 2 at L/2 − ac [m].
+    bending_stiffness : float
+        EI [N m²].
+    bending_damping : float
+        µI (Kelvin–Voigt) [N m² s].
+    """
+
+    mass: float
+    pitch_inertia: float
+    length: float
+    bogie_semi_spacing: float
+    bending_stiffness: float
+    bending_damping: float
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "carbody")
+        if self.bogie_semi_spacing >= self.length / 2:
+            raise ParameterError(
+                f"carbody.bogie_semi_spacing = {self.bogie_semi_spacing!r}: expected less "
+                f"than half the carbody length ({self.length / 2!r} m); the bogies must be "
+                "under the carbody"
+            )
+
+    @property
+    def first_bending_frequency(self) -> float:
+        """First (symmetric) bending frequency f₂ [Hz]."""
+        return beam.natural_frequency(2, self.bending_stiffness, self.mass, self.length)
+
+    @property
+    def first_bending_damping_ratio(self) -> float:
+        """Damping ratio of the first bending mode ζ₂ = (µI/EI)·ω₂/2 [-]."""
+        omega = 2 * math.pi * self.first_bending_frequency
+        return self.bending_damping / self.bending_stiffness * omega / 2
+
+
+@dataclass(frozen=True)
+class Bogie:
+    """Bogie frame parameters (rigid body, §2 of [1]).
+
+    Attributes
+    ----------
+    mass : float
+        mb [kg].
+    pitch_inertia : float
+        Jb [kg m²].
+    semi_wheelbase : float
+        ab; the bogie wheelbase is 2ab [m].
+    """
+
+    mass: float
+    pitch_inertia: float
+    semi_wheelbase: float
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "bogie")
+
+
+@dataclass(frozen=True)
+class Secondary:
+    """Secondary suspension, per bogie (two of each element; §2 of [1]).
+
+    Attributes
+    ----------
+    vertical_stiffness : float
+        kzc, one vertical spring [N/m].
+    vertical_damping : float
+        czc, one vertical damper [N s/m].
+    longitudinal_stiffness : float
+        kxc, one longitudinal link [N/m].
+    longitudinal_damping : float
+        cxc, one longitudinal link [N s/m].
+    link_height_carbody : float
+        hc, the link's distance below the carbody neutral fibre [m].
+    link_height_bogie : float
+        hb, the link's height above the bogie centre of gravity; may be negative [m].
+    """
+
+    vertical_stiffness: float
+    vertical_damping: float
+    longitudinal_stiffness: float
+    longitudinal_damping: float
+    link_height_carbody: float
+    link_height_bogie: float
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "secondary")
+
+
+@dataclass(frozen=True)
+class Primary:
+    """Primary suspension, per axle (two springs; §2 of [1]).
+
+    Attributes
+    ----------
+    vertical_stiffness : float
+        kzb, one spring [N/m].
+    vertical_damping : float
+        czb, one damper [N s/m].
+    """
+
+    vertical_stiffness: float
+    vertical_damping: float
+
+    def __post_init__(self) -> None:
+        _validate_fields(self, "primary")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A four-axle, two-bogie vehicle with a flexible carbody (§2 of [1]).
+
+    Build one with :func:`load_vehicle`, :func:`preset`, :meth:`from_mapping` or directly;
+    every construction (including :func:`dataclasses.replace`) is validated.
+    """
+
+    name: str
+    carbody: Carbody
+    bogie: Bogie
+    secondary: Secondary
+    primary: Primary
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ParameterError(f"name = {describe(self.name)}: expected a non-empty string")
+        if self.bogie.semi_wheelbase >= self.carbody.bogie_semi_spacing:
+            raise ParameterError(
+                f"bogie.semi_wheelbase = {self.bogie.semi_wheelbase!r}: expected less than "
+                f"carbody.bogie_semi_spacing ({self.carbody.bogie_semi_spacing!r} m)"
+            )
+
+    def replace(self, **changes: float) -> Vehicle:
+        """Return a copy with parameters changed, named ``section__key``.
+
+        Example: ``vehicle.replace(secondary__vertical_stiffness=4e5)``. The special keys
+        ``carbody__first_bending_frequency`` [Hz] and
+        ``carbody__first_bending_damping_ratio`` [-] set EI or µI. Validated like any
+        construction; unknown names raise :class:`ParameterError`.
+        """
+        sections: dict[str, dict[str, float]] = {}
+        for name, value in changes.items():
+            section, _, key = name.partition("__")
+            valid = {f"{s}__{f.key}" for s, specs in SCHEMA.items() for f in specs}
+            if name not in valid:
+                raise ParameterError(
+                    f"{name!r}: unknown vehicle parameter; expected one of {sorted(valid)}"
+                )
+            sections.setdefault(section, {})[key] = value
+        new = self
+        for section, values in sections.items():
+            old = getattr(new, section)
+            if section == "carbody":
+                data = dataclasses.asdict(old)
+                freq = values.pop("first_bending_frequency", None)
+                ratio = values.pop("first_bending_damping_ratio", None)
+                data.update(values)
+                if freq is not None:
+                    data["bending_stiffness"] = beam.bending_stiffness_from_frequency(
+                        _check_value("carbody.first_bending_frequency", freq, "positive", "Hz"),
+                        data["mass"], data["length"])
+                if ratio is None and freq is not None:
+                    ratio = old.first_bending_damping_ratio
+                if ratio is not None:
+                    data["bending_damping"] = beam.bending_damping_from_ratio(
+                        _check_value("carbody.first_bending_damping_ratio", ratio,
+                                     "non-negative", "-"),
+                        data["bending_stiffness"], data["mass"], data["length"])
+                new = dataclasses.replace(new, carbody=Carbody(**data))
+            else:
+                new = dataclasses.replace(new, **{section: dataclasses.replace(old, **values)})
+        return new
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any], source: str = "vehicle") -> Vehicle:
+        """Build a vehicle from a mapping with the TOML schema (see :data:`SCHEMA`).
+
+        Every key is required (one of each either/or pair); unknown keys are errors.
+
+        Parameters
+        ----------
+        data : Mapping
+            Top-level ``name`` and the four sections.
+        source : str
+            Where the data came from, for error messages (a file name).
+        """
+        prefix = f"{source}: "
+        try:
+            return _from_mapping(cls, data)
+        except ParameterError as exc:
+            raise VehicleFileError(prefix + str(exc)) from None
+
+
+def _from_mapping(cls: type[Vehicle], data: Mapping[str, Any]) -> Vehicle:
+    if not isinstance(data, Mapping):
+        raise ParameterError(f"expected a table of sections, got {describe(data)}")
+    allowed = {"name", *SCHEMA}
+    for key in data:
+        if key not in allowed:
+            raise ParameterError(
+                f"unknown key {key!r} at top level; expected one of {sorted(allowed)}"
+            )
+    for key in ("name", *SCHEMA):
+        if key not in data:
+            raise ParameterError(f"missing key {key!r}; expected {sorted(allowed)}")
+    values: dict[str, dict[str, float]] = {}
+    for section, specs in SCHEMA.items():
+        table = data[section]
+        if not isinstance(table, Mapping):
+            raise ParameterError(f"{section} = {describe(table)}: expected a [{section}] table")
+        known = {s.key for s in specs}
+        for key in table:
+            if key not in known:
+                raise ParameterError(
+                    f"unknown key {section}.{key}; expected one of {sorted(known)}"
+                )
+        optional = {k for pair in EITHER_OR.get(section, ()) for k in pair}
+        for pair in EITHER_OR.get(section, ()):
+            present = [k for k in pair if k in table]
+            if len(present) != 1:
+                given = "both" if present else "neither"
+                raise ParameterError(
+                    f"{section}: {given} of {section}.{pair[0]} and {section}.{pair[1]} given; "
+                    "expected exactly one"
+                )
+        out: dict[str, float] = {}
+        for spec in specs:
+            field = f"{section}.{spec.key}"
+            if spec.key not in table:
+                if spec.key in optional:
+                    continue
+                raise ParameterError(f"missing key {field} [{spec.unit}]")
+            number = to_si(field, table[spec.key], spec.unit)
+            out[spec.key] = _check_value(field, number, spec.rule, spec.unit)
+        values[section] = out
+    name = data["name"]
+    if not isinstance(name, str):
+        raise ParameterError(f"name = {describe(name)}: expected a string")
+    body = values["carbody"]
+    if "first_bending_frequency" in body:
+        body["bending_stiffness"] = beam.bending_stiffness_from_frequency(
+            body.pop("first_bending_frequency"), body["mass"], body["length"])
+    if "first_bending_damping_ratio" in body:
+        body["bending_damping"] = beam.bending_damping_from_ratio(
+            body.pop("first_bending_damping_ratio"), body["bending_stiffness"],
+            body["mass"], body["length"])
+    return cls(
+        name=name,
+        carbody=Carbody(**body),
+        bogie=Bogie(**values["bogie"]),
+        secondary=Secondary(**values["secondary"]),
+        primary=Primary(**values["primary"]),
+    )
+
+
+def load_vehicle(path: str | Path) -> Vehicle:
+    """Read and validate a vehicle TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file. Keys as in :data:`SCHEMA`; values SI numbers or strings with units.
+
+    Raises
+    ------
+    VehicleFileError
+        If the file is missing, is not TOML, or breaks the schema (the message names the
+        key, the value and what was expected).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise VehicleFileError(f"{path}: no such vehicle file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise VehicleFileError(f"{path}: cannot read the vehicle file ({exc})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise VehicleFileError(f"{path}: not a valid TOML file ({exc})") from None
+    return Vehicle.from_mapping(data, source=str(path))
+
+
+PRESETS = ("coach",)
+"""Names of the built-in vehicles."""
+
+
+def preset_text(name: str = "coach") -> str:
+    """Return the commented TOML text of a built-in vehicle."""
+    if name not in PRESETS:
+        raise ParameterError(f"preset = {name!r}: unknown; expected one of {list(PRESETS)}")
+    return resources.files("railride").joinpath(f"data/{name}.toml").read_text(encoding="utf-8")
+
+
+def preset(name: str = "coach") -> Vehicle:
+    """Return a built-in vehicle (``"coach"``: representative, not from a publication)."""
+    data = tomllib.loads(preset_text(name))
+    return Vehicle.from_mapping(data, source=f"preset {name!r}")
+
+
+def vehicle_or_preset(path: str | Path | None) -> Vehicle:
+    """Load ``path`` or, when it is None, return the preset ``coach``."""
+    return preset() if path is None else load_vehicle(path)

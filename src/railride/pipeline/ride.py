@@ -1,0 +1,330 @@
+"""Ride comfort of the carbody on a random track: the pipeline of §§5–6 of [1].
+
+For every speed and every reference point it integrates the carbody acceleration PSD
+(eq 67) to the RMS acceleration (eq 68), the Wa·Wb-weighted RMS and the paper's comfort
+index N_MV (eqs 69–72), and adds the measures engineers use beside it: the EN 12299
+standard-method estimate N_MV = 6·a_ZP95 (vertical only, 95th percentile of 5 s RMS
+values, see :func:`railride.comfort.measures.window_rms_p95`), Sperling's Wz and the ISO 2631-1
+a_w (Wk).
+
+Integration that needs no tuning. The integrands are smooth but oscillate in frequency
+with the geometric filter (period V/(2(ac + ab)) in |Hf|², fast at low speed) and peak
+at the suspension and bending resonances. Each speed starts on a uniform grid of 2ᵏ + 1
+points with at least :data:`POINTS_PER_PERIOD` points per period of that oscillation,
+and the grid is halved until the composite Simpson values on h and 2h agree: the error
+estimate |S_h − S_2h| (about 15 times the asymptotic error of S_h, hence conservative)
+relative to S_h, halved for an RMS value, must be at most ``rtol`` for every measure and
+point. The partial response functions Hp± are solved once on the finest grid any speed
+needs (nested grids: refining adds only the midpoints) and shared by all speeds; only
+the geometric filter and the track PSD are evaluated per speed. If the grid would exceed
+``max_points``, a :class:`railride.errors.AccuracyWarning` gives the accuracy reached.
+
+References
+----------
+.. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
+   8(4) (2015) 24-31.
+.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
+   and evaluation", CEN, 2009.
+.. [3] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure
+   to whole-body vibration - Part 1: General requirements", ISO, 1997.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+from tqdm.auto import tqdm
+
+from railride.comfort import constants as cc
+from railride.comfort import measures as comfort
+from railride.comfort.weighting import weighting_magnitude_squared
+from railride.errors import AccuracyWarning, ParameterError, describe
+from railride.frequency import quadrature as integration
+from railride.frequency.geometric_filter import check_speed
+from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
+from railride.frequency.response import PartialResponse, partial_response
+from railride.model.assembly import VehicleModel, assemble_model
+from railride.model.vehicle import Vehicle
+from railride.track.registry import track_spectrum
+from railride.track.spectra import TrackSpectrum
+
+Measure = Literal["a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631"]
+MEASURES: tuple[str, ...] = ("a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631")
+"""The measures :func:`ride_comfort` can compute (all by default)."""
+
+POINTS_PER_PERIOD = 16
+"""Initial grid: points per period of the geometric-filter oscillation |Hf|² [-]."""
+
+MIN_POINTS = 257
+"""Smallest grid [-] (resolves the resonances of any sensible suspension at 0–20 Hz)."""
+
+MAX_POINTS = 2**17 + 1
+"""Largest grid before giving up with an AccuracyWarning [-]."""
+
+# Weightings whose mean squares are integrated, per measure: None = unweighted.
+_WEIGHTS_OF: dict[str, tuple[str | None, ...]] = {
+    "a_rms": (None,), "n_mv": ("wb",), "n_mv_en12299": ("wb",),
+    "wz": ("sperling_vertical",), "a_w_iso2631": ("wk",),
+}
+
+
+@dataclass(frozen=True)
+class RideComfort:
+    """Ride-comfort measures at every speed and reference point.
+
+    Arrays have shape (n_speeds, n_points); a measure not asked for is NaN.
+
+    Attributes
+    ----------
+    vehicle_name, track_name : str
+        What was computed.
+    band_hz : tuple of float
+        Integration band [Hz].
+    speed_m_s : numpy.ndarray
+        Speeds (n_speeds,) [m/s].
+    x_m : numpy.ndarray
+        Abscissae of the points from the rear end (n_points,) [m].
+    point_names : tuple of str
+        "centre", "bogie1" (leading), "bogie2", then "x<m>" for extra points.
+    a_rms_m_s2 : numpy.ndarray
+        RMS vertical acceleration, eq 68 of [1] [m s⁻²].
+    a_w_rms_m_s2 : numpy.ndarray
+        RMS of the Wa·Wb-weighted acceleration (EN 12299 Wb, eqs 70–71) [m s⁻²].
+    n_mv : numpy.ndarray
+        The paper's comfort index, Gaussian-quantile form of eq 72: 6·1.645·a_w [-].
+    a_zp95_m_s2 : numpy.ndarray
+        EN 12299 a_ZP95 estimated from the PSD (95th percentile of 5 s RMS) [m s⁻²].
+    n_mv_en12299 : numpy.ndarray
+        EN 12299 standard method, vertical only: 6·a_ZP95 [-].
+    wz : numpy.ndarray
+        Sperling's ride index, vertical [-].
+    a_w_iso2631_m_s2 : numpy.ndarray
+        ISO 2631-1 weighted RMS with Wk [m s⁻²].
+    rtol : float
+        Relative accuracy asked for (RMS-type values) [-].
+    error_estimate : numpy.ndarray
+        Estimated relative error of the RMS-type values, per speed (n_speeds,) [-].
+    n_frequencies : numpy.ndarray
+        Grid size used per speed (n_speeds,) [-].
+    """
+
+    vehicle_name: str
+    track_name: str
+    band_hz: tuple[float, float]
+    speed_m_s: np.ndarray
+    x_m: np.ndarray
+    point_names: tuple[str, ...]
+    a_rms_m_s2: np.ndarray
+    a_w_rms_m_s2: np.ndarray
+    n_mv: np.ndarray
+    a_zp95_m_s2: np.ndarray
+    n_mv_en12299: np.ndarray
+    wz: np.ndarray
+    a_w_iso2631_m_s2: np.ndarray
+    rtol: float
+    error_estimate: np.ndarray
+    n_frequencies: np.ndarray
+    measures: tuple[str, ...] = field(default=MEASURES)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready structure (speeds in km/h, as on the command line)."""
+        def num(value: float) -> float | None:
+            return None if not math.isfinite(value) else float(value)
+
+        results = []
+        for i, v in enumerate(self.speed_m_s):
+            points = {}
+            for j, name in enumerate(self.point_names):
+                points[name] = {
+                    "x_m": float(self.x_m[j]),
+                    "a_rms_m_s2": num(self.a_rms_m_s2[i, j]),
+                    "a_w_rms_m_s2": num(self.a_w_rms_m_s2[i, j]),
+                    "n_mv": num(self.n_mv[i, j]),
+                    "a_zp95_m_s2": num(self.a_zp95_m_s2[i, j]),
+                    "n_mv_en12299": num(self.n_mv_en12299[i, j]),
+                    "comfort_en12299": (comfort.comfort_verdict(self.n_mv_en12299[i, j])
+                                        if math.isfinite(self.n_mv_en12299[i, j]) else None),
+                    "wz": num(self.wz[i, j]),
+                    "a_w_iso2631_m_s2": num(self.a_w_iso2631_m_s2[i, j]),
+                }
+            results.append({"speed_kmh": float(v * 3.6), "points": points,
+                            "error_estimate": float(self.error_estimate[i]),
+                            "n_frequencies": int(self.n_frequencies[i])})
+        return {"vehicle": self.vehicle_name, "track": self.track_name,
+                "band_hz": [float(self.band_hz[0]), float(self.band_hz[1])],
+                "rtol": self.rtol, "results": results}
+
+
+def _check_band(band_hz: Sequence[float]) -> tuple[float, float]:
+    try:
+        lo, hi = (float(b) for b in band_hz)
+    except (TypeError, ValueError):
+        raise ParameterError(f"band_hz = {describe(band_hz)}: expected (fmin, fmax) in Hz"
+                             ) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+        raise ParameterError(f"band_hz = {describe(band_hz)}: expected 0 <= fmin < fmax "
+                             "(finite, Hz)")
+    return lo, hi
+
+
+def _check_rtol(rtol: float) -> float:
+    if not (isinstance(rtol, (int, float)) and math.isfinite(rtol) and 0 < rtol < 1):
+        raise ParameterError(f"rtol = {describe(rtol)}: expected a relative accuracy in (0, 1)")
+    return float(rtol)
+
+
+def _initial_level(band: tuple[float, float], speed: np.ndarray, spread_m: float) -> np.ndarray:
+    """Smallest k with 2ᵏ + 1 points giving POINTS_PER_PERIOD points per |Hf|² period."""
+    period_hz = speed / (2 * spread_m)
+    need = POINTS_PER_PERIOD * (band[1] - band[0]) / period_hz
+    need = np.maximum(need, MIN_POINTS - 1)
+    return np.ceil(np.log2(need)).astype(int)
+
+
+def _interleave(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Merge values on a grid (a) with values at its midpoints (b) along axis 0."""
+    out = np.empty((a.shape[0] + b.shape[0],) + a.shape[1:], dtype=a.dtype)
+    out[0::2], out[1::2] = a, b
+    return out
+
+
+class _NestedGrid:
+    """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only."""
+
+    def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
+        self.model = model
+        self.level = level
+        self.partial = partial_response(model, integration.grid(band, level))
+
+    def at_level(self, level: int) -> PartialResponse:
+        """Hp± on the grid of ``level`` (solving only the frequencies not seen before)."""
+        while self.level < level:
+            f = self.partial.frequency_hz
+            mid = partial_response(self.model, 0.5 * (f[1:] + f[:-1]))
+            self.partial = PartialResponse(
+                model=self.model, frequency_hz=_interleave(f, mid.frequency_hz),
+                sym=_interleave(self.partial.sym, mid.sym),
+                anti=_interleave(self.partial.anti, mid.anti))
+            self.level += 1
+        stride = 2 ** (self.level - level)
+        p = self.partial
+        return PartialResponse(model=self.model, frequency_hz=p.frequency_hz[::stride],
+                               sym=p.sym[::stride], anti=p.anti[::stride])
+
+
+def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
+                 track: str | TrackSpectrum = "ore-b176-high",
+                 band_hz: Sequence[float] = (0.0, 20.0), rtol: float = 1e-4,
+                 x_m: ArrayLike = (), measures: Sequence[str] = MEASURES,
+                 max_points: int = MAX_POINTS, progress: bool = False) -> RideComfort:
+    """RMS acceleration and comfort indices at the reference points, for many speeds.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or VehicleModel
+        The vehicle.
+    speed_m_s : float or array_like
+        Speed(s) [m/s]; any number, solved with one shared frequency grid.
+    track : str or TrackSpectrum, optional
+        Track spectrum name (see :data:`railride.track.spectra.TRACK_NAMES`), CSV path or object.
+    band_hz : (float, float), optional
+        Integration band [Hz]; the paper uses 0–20 Hz.
+    rtol : float, optional
+        Relative accuracy of the RMS-type results [-].
+    x_m : array_like, optional
+        Extra abscissae from the rear end [m].
+    measures : sequence of str, optional
+        Subset of :data:`MEASURES`; the EN 12299 estimate is the costly one.
+    max_points : int, optional
+        Largest frequency grid allowed [-].
+    progress : bool, optional
+        Show a progress bar over speeds (on a terminal only).
+
+    Returns
+    -------
+    RideComfort
+    """
+    model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
+    spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
+    band = _check_band(band_hz)
+    rtol = _check_rtol(rtol)
+    speeds = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
+    unknown = [m for m in measures if m not in MEASURES]
+    if unknown or not measures:
+        raise ParameterError(f"measures = {describe(list(measures))}: expected a non-empty "
+                             f"subset of {list(MEASURES)}")
+    weights = sorted({w for m in measures for w in _WEIGHTS_OF[m]}, key=str)
+    track_wavenumber_warning(spectrum, band, speeds)
+
+    vehicle_ = model.vehicle
+    spread = vehicle_.carbody.bogie_semi_spacing + vehicle_.bogie.semi_wheelbase
+    max_level = int(np.floor(np.log2(max(max_points - 1, 4))))
+    level = np.minimum(_initial_level(band, speeds, spread), max_level)
+    grid = _NestedGrid(model, band, int(level.min()))
+    extra = np.atleast_1d(np.asarray(x_m, dtype=float))
+    npts = 3 + extra.size
+    p95 = np.full((speeds.size, npts), np.nan)
+    weight_cache: dict[int, np.ndarray] = {}
+    labels: dict[str, object] = {}
+
+    def integrand(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
+        if lvl not in weight_cache:
+            weight_cache[lvl] = np.stack([
+                np.ones_like(f) if w is None else weighting_magnitude_squared(w, f)
+                for w in weights])
+        spectra = acceleration_psd(grid.at_level(lvl).carbody(speeds[cases]), spectrum, extra)
+        labels["x"], labels["names"] = spectra.x_m, spectra.point_names
+        acc = np.moveaxis(spectra.acceleration_psd_m2_s4_hz, 0, 1)  # (cases, npts, nf)
+        # quantities: (weighting, point) pairs, weighting-major
+        return (weight_cache[lvl][None, :, None, :] * acc[:, None]).reshape(
+            cases.size, len(weights) * npts, f.size)
+
+    def en12299(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
+        # y holds |W|²·PSD per (weighting, point); the Wb block is already weighted.
+        block = weights.index("wb")
+        weighted = y[:, block * npts:(block + 1) * npts]
+        p95[cases] = comfort.window_rms_p95(f, weighted, None)
+
+    bar = tqdm(total=speeds.size, disable=None if progress else True, unit="speed",
+               desc="ride comfort")
+    result = integration.integrate_band(
+        integrand, level, band, rtol=2 * rtol, max_level=max_level,
+        on_converged=en12299 if "n_mv_en12299" in measures else None,
+        on_progress=bar.update)
+    bar.close()
+    err = 0.5 * result.rel_error  # relative error of an RMS value is half that of its square
+    if not np.all(result.converged):
+        worst = int(np.argmax(err))
+        warnings.warn(
+            f"ride_comfort: relative accuracy {err[worst]:.2g} reached at "
+            f"{speeds[worst] * 3.6:.4g} km/h with {result.n_points[worst]} frequencies, "
+            f"not the {rtol:g} asked for; raise max_points or relax rtol", AccuracyWarning,
+            stacklevel=2)
+    ms = {w: result.values[:, k * npts:(k + 1) * npts] for k, w in enumerate(weights)}
+    used = result.n_points
+    x_all, names = labels["x"], labels["names"]
+
+    def sq(w: str | None) -> np.ndarray:
+        return np.sqrt(ms[w]) if w in ms else np.full((speeds.size, npts), np.nan)
+
+    a_w = sq("wb")
+    nan = np.full((speeds.size, npts), np.nan)
+    return RideComfort(
+        vehicle_name=vehicle_.name, track_name=spectrum.name, band_hz=band,
+        speed_m_s=speeds, x_m=np.asarray(x_all), point_names=tuple(names),
+        a_rms_m_s2=sq(None) if "a_rms" in measures else nan,
+        a_w_rms_m_s2=a_w if {"n_mv", "n_mv_en12299"} & set(measures) else nan,
+        n_mv=comfort.nmv_gaussian_quantile(np.nan_to_num(a_w)) if "n_mv" in measures else nan,
+        a_zp95_m_s2=p95, n_mv_en12299=cc.EN12299_NMV_FACTOR * p95,
+        wz=(comfort.sperling_from_weighted_mean_square(ms["sperling_vertical"])
+            if "wz" in measures else nan),
+        a_w_iso2631_m_s2=sq("wk") if "a_w_iso2631" in measures else nan,
+        rtol=rtol, error_estimate=err, n_frequencies=used, measures=tuple(measures),
+    )

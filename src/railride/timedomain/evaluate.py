@@ -1,0 +1,466 @@
+"""Ride-comfort measures from uniformly sampled acceleration time histories.
+
+The time-domain counterpart of :mod:`railride.comfort.measures`, for measured or simulated records:
+
+* EN 12299 mean comfort, standard method [1]: the acceleration is weighted with the
+  digital Wb (z) or Wd (x, y) of :func:`railride.comfort.weighting.digital_weighting` (causal
+  filtering from rest) on the record oversampled as described below; the RMS is taken
+  over consecutive, non-overlapping 5 s windows (round(5·fs) samples of the record each,
+  i.e. m·round(5·fs) samples of the oversampled signal; a trailing incomplete window is
+  discarded); a_P95 per axis is
+  the 95th percentile of those values with numpy's default *linear* interpolation between
+  order statistics (Hyndman-Fan type 7); N_MVZ = 6·a_ZP95 and, with x and y,
+  N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²) (eq 69 of [2]).
+* Sperling's Wz [3], [4] in the spectral form of :func:`railride.comfort.measures.sperling_index`:
+  the periodogram of every complete 5 s block (rectangular window, one-sided, so that
+  Σ G df = mean square by Parseval), averaged over the blocks, weighted by B²(f) and
+  summed: Wz = (2·Σ B² G Δf)^0.15 with G in (cm s⁻²)² Hz⁻¹.
+* ISO 2631-1 a_w [5]: RMS of the Wk-weighted vertical acceleration over the whole record.
+
+The sampling rate must satisfy :func:`railride.comfort.weighting.minimum_sample_rate_hz`
+(100 Hz for Wb, Wd, Wk): ParameterError otherwise.
+
+Accurate weighting at any sampling rate (:func:`weight_signal`)
+---------------------------------------------------------------
+The bilinear-transform filters of :func:`railride.comfort.weighting.digital_weighting` are only
+accurate well below Nyquist: at fs = 200 Hz the digital Wb is off by 0.16 dB at 5 Hz and
+~2 dB at 20 Hz. The time-domain weighting therefore runs at ``weighting_rate_hz`` or
+above (default 1000 Hz): the record is first oversampled by the smallest integer factor
+m = ceil(weighting_rate_hz/fs) with :func:`scipy.signal.resample_poly` (polyphase FIR,
+Kaiser window β = 5, 20·m + 1 taps at the high rate, zero phase), the weighting is
+applied at m·fs, and RMS values are taken on the oversampled signal. To keep the FIR's
+edge effects out of the record, the record is extended by its odd reflection (value and
+slope continuous) by 16 samples at each end before resampling and trimmed back after;
+the weighting filter then starts from rest at the first sample, as before. A record
+already at ≥ weighting_rate_hz is filtered as it is (m = 1).
+
+Measured end-to-end error (anti-imaging FIR × digital weighting at m·fs, against the
+analog weighting; tests/test_crossvalidation.py and tests/test_measured.py check it with
+sinusoids through :func:`evaluate_acceleration`), max |magnitude error| [dB]:
+
+============ ==== ======== =========== ============= ====================
+weighting    fs   m        0.5–20 Hz   0.5–80 Hz     0.5 Hz–0.4 fs
+============ ==== ======== =========== ============= ====================
+wb           100  10       0.063       (0.4 fs=40)   0.085
+wb           200  5        0.064       0.096         0.096
+wb           500  2        0.072       0.106         3.3 (at 200 Hz)
+wd           100  10       0.102       (0.4 fs=40)   0.102
+wd           200  5        0.100       0.104         0.104
+wd           500  2        0.092       0.114         3.3 (at 200 Hz)
+wk           100  10       0.076       (0.4 fs=40)   0.091
+wk           200  5        0.076       0.098         0.098
+wk           500  2        0.085       0.109         3.3 (at 200 Hz)
+============ ==== ======== =========== ============= ====================
+
+(default weighting_rate_hz = 1000 Hz). The errors are those of the digital weighting at
+1000 Hz (≤ 0.11 dB to its 80 Hz design limit); the anti-imaging FIR adds < 0.01 dB below
+0.4 fs. Above 80 Hz, the top of the EN 12299 / ISO 2631 evaluation band, the digital
+filter is not designed (3.3 dB at 200 Hz for fs = 500 Hz). With
+``weighting_rate_hz=2000`` the errors fall to ≤ 0.035 dB over 0.5–80 Hz (0.74 dB at
+200 Hz) at twice the cost. In RMS terms 0.11 dB is 1.3 %; for ride-comfort spectra
+dominated by 0.5–10 Hz the error is below 0.05 dB (0.6 %). Before this change the
+weighting ran at fs itself: 4.9 dB worst at fs = 200 Hz.
+
+References
+----------
+.. [1] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
+   and evaluation", CEN, 2009, clause 5.2.
+.. [2] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
+   8(4) (2015) 24-31.
+.. [3] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
+   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
+.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
+   KTH Stockholm, 2000.
+.. [5] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
+   whole-body vibration - Part 1: General requirements", ISO, 1997, clause 6.4.2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.signal import firwin, resample_poly
+
+from railride.comfort import constants as cc
+from railride.comfort import weighting
+from railride.comfort.measures import sperling_from_weighted_mean_square
+from railride.errors import ParameterError, describe
+
+
+@dataclass(frozen=True)
+class EvaluationResult:
+    """Comfort measures of one acceleration record.
+
+    Attributes
+    ----------
+    n_mvz : float
+        EN 12299 partial vertical index N_MVZ = 6·a_ZP95 [-].
+    n_mv : float or None
+        EN 12299 mean comfort N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²); None without
+        x and y records [-].
+    a_zp95_m_s2 : float
+        95th percentile of the 5 s RMS values of the Wb-weighted vertical acceleration
+        [m s⁻²].
+    a_xp95_m_s2 : float or None
+        Same for the Wd-weighted longitudinal acceleration [m s⁻²].
+    a_yp95_m_s2 : float or None
+        Same for the Wd-weighted lateral acceleration [m s⁻²].
+    window_rms_z_m_s2 : numpy.ndarray
+        The consecutive 5 s RMS values of the Wb-weighted vertical acceleration [m s⁻²].
+    wz : float
+        Sperling's ride index of the vertical acceleration [-].
+    wz_lateral : float or None
+        Sperling's ride index of the lateral acceleration; None without y [-].
+    a_w_m_s2 : float
+        ISO 2631-1 Wk-weighted RMS of the vertical acceleration over the record [m s⁻²].
+    fs_hz : float
+        Sampling rate [Hz].
+    duration_s : float
+        Record length, number of samples / fs [s].
+    n_windows : int
+        Number of complete 5 s windows [-].
+    """
+
+    n_mvz: float
+    n_mv: float | None
+    a_zp95_m_s2: float
+    a_xp95_m_s2: float | None
+    a_yp95_m_s2: float | None
+    window_rms_z_m_s2: np.ndarray
+    wz: float
+    wz_lateral: float | None
+    a_w_m_s2: float
+    fs_hz: float
+    duration_s: float
+    n_windows: int
+
+    def as_dict(self) -> dict[str, Any]:
+        """Return the result as a JSON-ready dict (floats, ints, None and lists).
+
+        Returns
+        -------
+        dict
+            Keys n_mvz, n_mv, a_zp95_m_s2, a_xp95_m_s2, a_yp95_m_s2, window_rms_z_m_s2,
+            wz, wz_lateral, a_w_m_s2, fs_hz, duration_s, n_windows; units as the fields.
+        """
+        def opt(v: float | None) -> float | None:
+            return None if v is None else float(v)
+
+        return {
+            "n_mvz": float(self.n_mvz),
+            "n_mv": opt(self.n_mv),
+            "a_zp95_m_s2": float(self.a_zp95_m_s2),
+            "a_xp95_m_s2": opt(self.a_xp95_m_s2),
+            "a_yp95_m_s2": opt(self.a_yp95_m_s2),
+            "window_rms_z_m_s2": [float(v) for v in self.window_rms_z_m_s2],
+            "wz": float(self.wz),
+            "wz_lateral": opt(self.wz_lateral),
+            "a_w_m_s2": float(self.a_w_m_s2),
+            "fs_hz": float(self.fs_hz),
+            "duration_s": float(self.duration_s),
+            "n_windows": int(self.n_windows),
+        }
+
+
+def _check_signal(signal: ArrayLike, field: str) -> np.ndarray:
+    try:
+        x = np.asarray(signal, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{field} must be a numeric 1-D array [m/s^2]; got "
+                             f"{describe(signal)}") from exc
+    if x.ndim != 1:
+        raise ParameterError(f"{field} must be a 1-D array of samples [m/s^2]; got shape {x.shape}")
+    bad = ~np.isfinite(x)
+    if np.any(bad):
+        raise ParameterError(f"{field} contains {int(bad.sum())} NaN or inf samples (first at "
+                             f"index {int(np.argmax(bad))}); expected finite samples [m/s^2]")
+    return x
+
+
+def _check_fs(fs_hz: float, field: str = "fs_hz") -> float:
+    try:
+        fs = float(fs_hz)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{field} must be a sampling rate [Hz]; got {describe(fs_hz)}"
+                             ) from exc
+    if not np.isfinite(fs) or fs <= 0.0:
+        raise ParameterError(f"{field} must be a finite rate > 0 [Hz]; got {describe(fs_hz)}")
+    return fs
+
+
+DEFAULT_WEIGHTING_RATE_HZ = 1000.0
+"""Lowest rate at which the time-domain weighting filters run (see module notes) [Hz]."""
+
+_EDGE_PAD_SAMPLES = 16
+"""Odd-reflection padding at each record end before resampling (> FIR half length 10) [-]."""
+
+
+def oversampling_factor(fs_hz: float, weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ
+                        ) -> int:
+    """Smallest integer m with m·fs_hz ≥ weighting_rate_hz (1 if fs_hz is already enough).
+
+    Parameters
+    ----------
+    fs_hz : float
+        Sampling rate of the record [Hz].
+    weighting_rate_hz : float, optional
+        Lowest rate at which the weighting filters run [Hz].
+
+    Returns
+    -------
+    int
+        Oversampling factor m [-].
+    """
+    return max(1, int(np.ceil(weighting_rate_hz / fs_hz - 1e-9)))
+
+
+def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
+                  weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ) -> np.ndarray:
+    """Weight a record accurately: oversample by m, then filter at m·fs (module notes).
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        Uniformly sampled acceleration, 1-D, finite [m s⁻²].
+    fs_hz : float
+        Sampling rate, at least :func:`railride.comfort.weighting.minimum_sample_rate_hz` [Hz].
+    name : str
+        Weighting name of :mod:`railride.comfort.weighting` ("wb", "wd", "wk", ...).
+    weighting_rate_hz : float, optional
+        Lowest rate at which the filter runs [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        Weighted signal at the rate m·fs, m·len(signal) samples [m s⁻²].
+
+    Raises
+    ------
+    ParameterError
+        If fs_hz is below the weighting's minimum sample rate.
+    """
+    fs_min = weighting.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
+    if fs_hz < fs_min:
+        raise ParameterError(
+            f"fs_hz: got {fs_hz!r} Hz, too low for weighting {name!r}; expected fs_hz >= "
+            f"{fs_min:g} Hz (the weighting band reaches {0.4 * fs_min:g} Hz = 0.4 fs)")
+    m = oversampling_factor(fs_hz, weighting_rate_hz)
+    if m == 1:
+        x = signal
+    else:
+        pad = min(_EDGE_PAD_SAMPLES, signal.size - 1)
+        if pad > 0:
+            head = 2.0 * signal[0] - signal[pad:0:-1]
+            tail = 2.0 * signal[-1] - signal[-2:-pad - 2:-1]
+            padded = np.concatenate([head, signal, tail])
+        else:
+            padded = signal
+        x = resample_poly(padded, m, 1)[pad * m: (pad + signal.size) * m]
+    return weighting.digital_weighting(name, fs_hz * m).apply(x)  # type: ignore[arg-type]
+
+
+def effective_weighting_response(name: str, fs_hz: float, frequency_hz: ArrayLike,
+                                 weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ
+                                 ) -> np.ndarray:
+    """End-to-end response of :func:`weight_signal` for a record sampled at ``fs_hz``.
+
+    The anti-imaging FIR of :func:`scipy.signal.resample_poly` (``firwin(20·m + 1, 1/m,
+    window=("kaiser", 5.0))``, zero phase, unit DC gain) times the digital weighting at
+    m·fs; compare with :func:`railride.comfort.weighting.weighting_response` for the error (the
+    module notes tabulate it).
+
+    Parameters
+    ----------
+    name : str
+        Weighting name of :mod:`railride.comfort.weighting` ("wb", "wd", "wk", ...).
+    fs_hz : float
+        Sampling rate of the record [Hz].
+    frequency_hz : array_like
+        Frequencies, 0 ≤ f ≤ fs/2 [Hz].
+    weighting_rate_hz : float, optional
+        Lowest rate at which the filter runs [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex response, same shape as ``frequency_hz`` [-].
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    if f.size and (not np.all(np.isfinite(f)) or f.min() < 0 or f.max() > 0.5 * fs_hz):
+        raise ParameterError(f"frequency_hz must lie in [0, fs/2 = {0.5 * fs_hz:g}] Hz; got "
+                             f"{describe(f)}")
+    m = oversampling_factor(fs_hz, weighting_rate_hz)
+    h = weighting.digital_weighting(name, fs_hz * m).response(f)  # type: ignore[arg-type]
+    if m > 1:
+        taps = firwin(20 * m + 1, 1.0 / m, window=("kaiser", 5.0))
+        lag = np.arange(taps.size) - 10 * m
+        h = h * (np.exp(-2j * np.pi * np.multiply.outer(f / (fs_hz * m), lag)) @ taps)
+    return h
+
+
+def window_rms(signal: np.ndarray, samples_per_window: int) -> np.ndarray:
+    """RMS of consecutive non-overlapping windows; a trailing partial window is dropped.
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        Uniformly sampled signal, 1-D [m s⁻²].
+    samples_per_window : int
+        Window length in samples [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        RMS of each complete window [m s⁻²].
+    """
+    n = signal.size // samples_per_window
+    blocks = signal[: n * samples_per_window].reshape(n, samples_per_window)
+    return np.sqrt(np.mean(blocks**2, axis=1))
+
+
+def p95_of_windows(signal: np.ndarray, fs_hz: float, name: str,
+                   weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ
+                   ) -> tuple[float, np.ndarray]:
+    """a_P95: 95th percentile (linear interpolation) of the 5 s RMS of the weighted signal.
+
+    Clause 5.2 of EN 12299 [1]; the weighting by :func:`weight_signal`.
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        Unweighted acceleration, 1-D [m s⁻²].
+    fs_hz : float
+        Sampling rate [Hz].
+    name : str
+        Weighting name of :mod:`railride.comfort.weighting` ("wb" or "wd").
+    weighting_rate_hz : float, optional
+        Lowest rate at which the weighting filter runs (:func:`weight_signal`) [Hz].
+
+    Returns
+    -------
+    tuple of (float, numpy.ndarray)
+        a_P95 [m s⁻²] and the 5 s RMS values [m s⁻²].
+
+    References
+    ----------
+    .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
+    """
+    m = oversampling_factor(fs_hz, weighting_rate_hz)
+    weighted = weight_signal(signal, fs_hz, name, weighting_rate_hz)
+    rms = window_rms(weighted, m * int(round(cc.EN12299_WINDOW_S * fs_hz)))
+    return float(np.percentile(rms, cc.EN12299_PERCENTILE)), rms
+
+
+def sperling_time_domain(signal: np.ndarray, fs_hz: float, direction: str = "vertical") -> float:
+    """Sperling's Wz of a record from the averaged periodogram of its 5 s blocks ([1], [2]).
+
+    Wz = (2·Σₖ B²(fₖ) Gₖ Δf)^0.15, G in (cm s⁻²)² Hz⁻¹, Gₖ the one-sided periodogram
+    averaged over the complete 5 s blocks (same form as
+    :func:`railride.comfort.measures.sperling_index`).
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        Acceleration, 1-D, at least one 5 s block [m s⁻²].
+    fs_hz : float
+        Sampling rate [Hz].
+    direction : {"vertical", "lateral"}
+        Which Sperling weighting B to apply.
+
+    Returns
+    -------
+    float
+        Ride index Wz [-].
+
+    References
+    ----------
+    .. [1] E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314-320.
+    .. [2] J. Forstberg, Ride comfort and motion sickness in tilting trains, KTH, 2000.
+    """
+    n = int(round(cc.EN12299_WINDOW_S * fs_hz))
+    blocks = signal[: (signal.size // n) * n].reshape(-1, n)
+    spectrum = np.fft.rfft(blocks, axis=1)
+    g = np.abs(spectrum) ** 2 / (fs_hz * n)       # two-sided density at f >= 0
+    g[:, 1 : (n + 1) // 2] *= 2.0                  # one-sided: double all but DC (and Nyquist)
+    freq = np.fft.rfftfreq(n, d=1.0 / fs_hz)
+    b2 = weighting.weighting_magnitude_squared(f"sperling_{direction}", freq)
+    mean_square = float(np.mean(g, axis=0) @ b2) * (fs_hz / n)
+    return float(sperling_from_weighted_mean_square(mean_square))
+
+
+def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None = None,
+                          ay: ArrayLike | None = None,
+                          weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ
+                          ) -> EvaluationResult:
+    """Comfort measures of an acceleration record (EN 12299 [1], Sperling [2], ISO 2631-1 [3]).
+
+    See the module docstring for the methods: N_MVZ (and N_MV) by the EN 12299 standard
+    method, Sperling's Wz from the 5 s block periodograms, ISO 2631-1 a_w over the record.
+
+    Parameters
+    ----------
+    az : array_like
+        Vertical acceleration, uniformly sampled, 1-D, at least 5 s long [m s⁻²].
+    fs_hz : float
+        Sampling rate, at least 100 Hz (:func:`railride.comfort.weighting.minimum_sample_rate_hz`)
+        [Hz].
+    ax, ay : array_like, optional
+        Longitudinal and lateral accelerations of the same length; both or neither
+        [m s⁻²].
+    weighting_rate_hz : float, optional
+        Lowest rate at which the Wb, Wd and Wk filters run; the record is oversampled by
+        an integer factor to reach it (module notes; default 1000 Hz) [Hz].
+
+    Returns
+    -------
+    EvaluationResult
+        The comfort measures.
+
+    Raises
+    ------
+    ParameterError
+        NaN/inf samples, a record shorter than one 5 s window, a sampling rate too low
+        for the weightings, mismatched lengths, or only one of ax and ay.
+
+    References
+    ----------
+    .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
+    .. [2] E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314-320.
+    .. [3] ISO 2631-1:1997, Mechanical vibration and shock, clause 6.4.2.
+    """
+    fs = _check_fs(fs_hz)
+    rate = _check_fs(weighting_rate_hz, "weighting_rate_hz")
+    z = _check_signal(az, "az")
+    if (ax is None) != (ay is None):
+        raise ParameterError("ax and ay must be given together (both or neither); got "
+                             f"ax={'array' if ax is not None else None}, "
+                             f"ay={'array' if ay is not None else None}")
+    n_window = int(round(cc.EN12299_WINDOW_S * fs))
+    if z.size < n_window:
+        raise ParameterError(
+            f"az has {z.size} samples ({z.size / fs:g} s at fs_hz={fs:g}); expected at least "
+            f"one {cc.EN12299_WINDOW_S:g} s window = {n_window} samples")
+    x = y = None
+    if ax is not None:
+        x = _check_signal(ax, "ax")
+        y = _check_signal(ay, "ay")
+        if x.size != z.size or y.size != z.size:
+            raise ParameterError(f"ax, ay and az must have the same length; got {x.size}, "
+                                 f"{y.size} and {z.size} samples")
+    a_zp95, rms_z = p95_of_windows(z, fs, "wb", rate)
+    a_xp95 = a_yp95 = n_mv = wz_lateral = None
+    if x is not None and y is not None:
+        a_xp95 = p95_of_windows(x, fs, "wd", rate)[0]
+        a_yp95 = p95_of_windows(y, fs, "wd", rate)[0]
+        n_mv = cc.EN12299_NMV_FACTOR * float(np.sqrt(a_xp95**2 + a_yp95**2 + a_zp95**2))
+        wz_lateral = sperling_time_domain(y, fs, "lateral")
+    a_w = float(np.sqrt(np.mean(weight_signal(z, fs, "wk", rate) ** 2)))
+    return EvaluationResult(
+        n_mvz=cc.EN12299_NMV_FACTOR * a_zp95, n_mv=n_mv, a_zp95_m_s2=a_zp95,
+        a_xp95_m_s2=a_xp95, a_yp95_m_s2=a_yp95, window_rms_z_m_s2=rms_z,
+        wz=sperling_time_domain(z, fs, "vertical"), wz_lateral=wz_lateral, a_w_m_s2=a_w,
+        fs_hz=fs, duration_s=z.size / fs, n_windows=int(rms_z.size))

@@ -1,0 +1,73 @@
+"""Constants of the published track vertical-irregularity spectra.
+
+Every constant is given in the units and convention of its source and tagged with the
+equation or table it comes from. The conversion to railride's convention (SI units,
+``variance = (1/pi) * integral_0^inf S(Omega) dOmega`` with ``Omega`` in rad/m) is done
+in one place only, :mod:`railride.track.spectra`; nothing here is pre-converted except where the
+name says so.
+
+References
+----------
+.. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle Systems. Toronto,
+   ON, Canada: Academic Press, 1984, ch. 5 (track irregularity spectra for the FRA
+   track classes 1-6).
+.. [3] A. Hamid, K. Rasmussen, M. Baluja and T.-L. Yang, "Analytical descriptions of
+   track geometry variations," U.S. Dept. of Transportation, Federal Railroad
+   Administration, Washington, DC, USA, Rep. DOT/FRA/ORD-83/03, 1983.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+from typing import Final
+
+# --- ORE B176 / "German" spectrum, eq. 62 of [1] -------------------------------------
+# S(Omega) = A * Oc^2 / ((Omega^2 + Or^2) * (Omega^2 + Oc^2))  [m^2/(rad/m)], with the
+# paper's variance convention (1/pi) * integral_0^inf S dOmega (same 1/pi as eq. 68).
+
+ORE_B176_OMEGA_C_RAD_M: Final[float] = 0.8246
+"""Cut-off wavenumber Omega_c of eq. 62 in [1] [rad/m]."""
+
+ORE_B176_OMEGA_R_RAD_M: Final[float] = 0.0206
+"""Cut-off wavenumber Omega_r of eq. 62 in [1] [rad/m]."""
+
+ORE_B176_A_HIGH_QUALITY_RAD_M: Final[float] = 4.032e-7
+"""Coefficient A of eq. 62 in [1] for a high-quality track ("low interference") [rad m]."""
+
+ORE_B176_A_LOW_QUALITY_RAD_M: Final[float] = 1.080e-6
+"""Coefficient A of eq. 62 in [1] for a low-quality track ("high interference") [rad m]."""
+
+# --- FRA track classes, vertical profile, [2] (derived from the FRA data of [3]) -------
+# S_v(Omega) = k * A_v * Oc^2 / (Omega^2 * (Omega^2 + Oc^2))  [cm^2/(rad/m)],
+# Omega in rad/m, A_v in cm^2 rad/m, ONE-SIDED: variance = integral_0^inf S_v dOmega.
+# Source units and convention are kept here; railride.track.spectra converts them.
+
+FRA_K: Final[float] = 0.25
+"""Constant k of the vertical-profile spectrum of [2] (generally taken as 0.25) [-]."""
+
+FRA_OMEGA_C_RAD_M: Final[float] = 0.8245
+"""Critical wavenumber Omega_c of the vertical-profile spectrum of [2] [rad/m]."""
+
+FRA_A_V_CM2_RAD_M: Final[MappingProxyType[int, float]] = MappingProxyType(
+    {
+        1: 1.2107,
+        2: 1.0181,
+        3: 0.6816,
+        4: 0.5376,
+        5: 0.2095,
+        6: 0.0339,
+    }
+)
+"""Roughness coefficient A_v per FRA track class 1-6, table of [2] [cm^2 rad/m]."""
+
+FRA_WAVELENGTH_RANGE_M: Final[tuple[float, float]] = (1.524, 304.8)
+"""Wavelength range of the FRA measurements the spectra of [2] fit, 5 ft to 1000 ft [m]."""
+
+CM2_TO_M2: Final[float] = 1.0e-4
+"""Unit conversion factor from cm^2 to m^2 [m^2/cm^2]."""
+
+MM2_TO_M2: Final[float] = 1.0e-6
+"""Unit conversion factor from mm^2 to m^2 [m^2/mm^2]."""

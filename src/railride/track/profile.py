@@ -1,0 +1,362 @@
+"""Synthetic track vertical-irregularity profiles drawn from a track spectrum.
+
+A profile is a sum of cosines with deterministic amplitudes and random phases [1]_, [2]_:
+
+    eta(s) = sum_k a_k cos(Omega_k s + phi_k),   phi_k ~ U[0, 2 pi),
+
+on a uniform wavenumber grid covering the band ``[2 pi/lmax, 2 pi/lmin]`` with bins of
+width ``dOmega``, the wavenumbers at the bin centres. Each amplitude carries the exact
+variance of its bin, ``a_k^2 / 2 = (1/pi) int_bin S dOmega`` (railride's convention,
+eq. 68 of [3]_), so the profile's variance ``sum a_k^2 / 2`` equals
+:func:`railride.track.spectra.track_variance` over the band, to round-off.
+
+Grid and repetition: the components share the spacing ``dOmega``, so the profile's
+envelope repeats after ``2 pi / dOmega``. The default number of components is the
+smallest ``K`` with ``2 pi / dOmega >= length_m``, i.e.
+``K = ceil((Omega_hi - Omega_lo) * length_m / (2 pi))``: the profile does not repeat over
+the requested length. No random offsets within bins are used, which keeps the grid
+uniform and lets :meth:`TrackProfile.elevation` evaluate exactly and fast (below).
+
+Evaluation: at any float position ``s`` the sum is evaluated exactly (to round-off, no
+interpolation). For a uniform grid, with ``Q >= 2K`` a power of two and blocks of width
+``w = 2 pi / (Q dOmega)`` centred on ``b w``,
+``exp(i Omega_k s) = exp(i Omega_0 s) exp(2 pi i k b / Q) exp(i (Omega_k - Omega_0) t)``
+with ``t = s - b w``; the last factor is expanded in a Taylor series in ``t`` about the
+grid's centre wavenumber, whose argument is at most pi/4, so 18 terms reach 1e-16. The
+sums over ``k`` then become ``Q``-point FFTs done once per profile, and each position
+costs 18 complex multiply-adds (Horner), whatever ``K``. A non-uniform grid (a profile
+built by hand) falls back to the direct sum, chunked over positions.
+
+References
+----------
+.. [1] M. Shinozuka and C.-M. Jan, "Digital simulation of random processes and its
+   applications," J. Sound Vib., vol. 25, no. 1, pp. 111-128, 1972.
+.. [2] M. Shinozuka and G. Deodatis, "Simulation of stochastic processes by spectral
+   representation," Appl. Mech. Rev., vol. 44, no. 4, pp. 191-204, 1991.
+.. [3] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from railride.errors import AccuracyWarning, ParameterError, describe
+from railride.track.spectra import (
+    DEFAULT_WAVELENGTH_BAND_M,
+    TrackSpectrum,
+    wavelength_band_to_wavenumbers,
+)
+
+__all__ = ["TrackProfile", "synthesize_profile"]
+
+_TAYLOR_TERMS = 18  # (pi/4)^18 / 18! < 1e-17: truncation below double round-off
+_CHUNK_POSITIONS = 65536  # positions per chunk of the fast evaluation
+_DIRECT_CHUNK_ELEMENTS = 2**22  # positions x components per chunk of the direct sum
+
+_Derivative = Literal[0, 1]
+
+
+@dataclass(frozen=True, eq=False)
+class TrackProfile:
+    """One realisation of the track vertical irregularity (sum of cosines).
+
+    ``eta(s) = sum_k amplitude_m[k] * cos(wavenumber_rad_m[k] * s + phase_rad[k])``.
+
+    Attributes
+    ----------
+    wavenumber_rad_m : numpy.ndarray
+        Component wavenumbers ``Omega_k`` (bin centres) [rad/m].
+    amplitude_m : numpy.ndarray
+        Component amplitudes ``a_k``, ``a_k^2/2`` = variance of bin k [m].
+    phase_rad : numpy.ndarray
+        Component phases ``phi_k`` in [0, 2 pi) [rad].
+    length_m : float
+        Track length the profile was drawn for (does not repeat over it) [m].
+    wavelength_band_m : tuple of float
+        ``(lmin, lmax)`` wavelength band the components cover [m].
+    spectrum_name : str
+        Name of the track spectrum drawn from [-].
+    seed : int or None
+        Seed of ``numpy.random.default_rng`` that drew the phases; None if unseeded [-].
+    """
+
+    wavenumber_rad_m: NDArray[np.float64] = field(repr=False)
+    amplitude_m: NDArray[np.float64] = field(repr=False)
+    phase_rad: NDArray[np.float64] = field(repr=False)
+    length_m: float
+    wavelength_band_m: tuple[float, float]
+    spectrum_name: str
+    seed: int | None
+    _cache: dict[int, NDArray[np.complex128]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        arrays = []
+        for name in ("wavenumber_rad_m", "amplitude_m", "phase_rad"):
+            try:
+                array = np.array(getattr(self, name), dtype=np.float64)
+            except (TypeError, ValueError) as exc:
+                raise ParameterError(
+                    f"{name}={describe(getattr(self, name))} is not numeric; expected a 1-D "
+                    "array of floats"
+                ) from exc
+            if array.ndim != 1 or array.size == 0 or not np.isfinite(array).all():
+                raise ParameterError(
+                    f"{name} has shape {array.shape}; expected a non-empty 1-D array of "
+                    "finite floats"
+                )
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+            arrays.append(array)
+        if not arrays[0].shape == arrays[1].shape == arrays[2].shape:
+            raise ParameterError(
+                "wavenumber_rad_m, amplitude_m and phase_rad have shapes "
+                f"{arrays[0].shape}, {arrays[1].shape}, {arrays[2].shape}; expected equal"
+            )
+
+    @property
+    def variance_m2(self) -> float:
+        """Variance of the profile, ``sum a_k^2 / 2`` [m^2]."""
+        return float(0.5 * np.sum(self.amplitude_m**2))
+
+    @property
+    def period_m(self) -> float | None:
+        """Repetition length ``2 pi / dOmega`` of the envelope (uniform grid), else None [m]."""
+        grid = self._uniform_grid()
+        return None if grid is None else 2.0 * math.pi / grid[1]
+
+    def elevation(self, position_m: ArrayLike) -> NDArray[np.float64]:
+        """Evaluate the irregularity ``eta(s)`` exactly at arbitrary positions.
+
+        Parameters
+        ----------
+        position_m : array_like
+            Positions ``s`` along the track, any finite floats (the axle inputs are
+            ``s + d_j``) [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Vertical irregularity ``eta(s)``, same shape as ``position_m`` [m].
+        """
+        return self._evaluate(position_m, derivative=0)
+
+    def slope(self, position_m: ArrayLike) -> NDArray[np.float64]:
+        """Evaluate the slope ``d eta / ds = -sum a_k Omega_k sin(Omega_k s + phi_k)``.
+
+        Parameters
+        ----------
+        position_m : array_like
+            Positions ``s`` along the track, any finite floats [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Slope of the irregularity, same shape as ``position_m`` [-].
+        """
+        return self._evaluate(position_m, derivative=1)
+
+    # -- evaluation ----------------------------------------------------------------------
+
+    def _uniform_grid(self) -> tuple[float, float] | None:
+        omega = self.wavenumber_rad_m
+        if omega.size < 2:
+            return None
+        step = (omega[-1] - omega[0]) / (omega.size - 1)
+        ideal = omega[0] + step * np.arange(omega.size)
+        tolerance = 8.0 * np.finfo(np.float64).eps * float(np.max(np.abs(omega)))
+        if step <= 0.0 or np.max(np.abs(omega - ideal)) > tolerance:
+            return None
+        return float(omega[0]), float(step)
+
+    def _coefficients(self, derivative: _Derivative) -> NDArray[np.complex128]:
+        c = self.amplitude_m * np.exp(1j * self.phase_rad)
+        return c if derivative == 0 else 1j * self.wavenumber_rad_m * c
+
+    def _evaluate(self, position_m: ArrayLike, derivative: _Derivative) -> NDArray[np.float64]:
+        try:
+            s = np.asarray(position_m, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ParameterError(
+                f"position_m={describe(position_m)} is not numeric; expected floats [m]"
+            ) from exc
+        if not np.isfinite(s).all():
+            raise ParameterError(
+                f"position_m={describe(position_m)} contains NaN or inf; expected finite "
+                "positions [m]"
+            )
+        flat = s.ravel()
+        out = np.empty(flat.shape)
+        grid = self._uniform_grid()
+        if grid is None:
+            self._evaluate_direct(flat, derivative, out)
+        else:
+            self._evaluate_fast(flat, derivative, grid, out)
+        return out.reshape(s.shape)
+
+    def _evaluate_direct(
+        self, s: NDArray[np.float64], derivative: _Derivative, out: NDArray[np.float64]
+    ) -> None:
+        omega, a, phi = self.wavenumber_rad_m, self.amplitude_m, self.phase_rad
+        chunk = max(1, _DIRECT_CHUNK_ELEMENTS // omega.size)
+        for start in range(0, s.size, chunk):
+            arg = np.outer(s[start : start + chunk], omega) + phi
+            if derivative == 0:
+                out[start : start + chunk] = np.cos(arg) @ a
+            else:
+                out[start : start + chunk] = -(np.sin(arg) @ (a * omega))
+
+    def _tables(self, derivative: _Derivative, step: float) -> NDArray[np.complex128]:
+        """Return ``F[p, m] = sum_k c_k (i mu_k)^p / p! exp(2 pi i k m / Q)``."""
+        if derivative in self._cache:
+            return self._cache[derivative]
+        k_count = self.wavenumber_rad_m.size
+        q = 1 << max(1, (2 * k_count - 1).bit_length())  # power of two >= 2K
+        half_width = math.pi / (q * step)  # w/2
+        mu = (np.arange(k_count) - 0.5 * (k_count - 1)) * step * half_width  # |mu| <= pi/4
+        taylor = np.empty((_TAYLOR_TERMS, k_count), dtype=np.complex128)
+        taylor[0] = self._coefficients(derivative)
+        for p in range(1, _TAYLOR_TERMS):
+            taylor[p] = taylor[p - 1] * (1j * mu) / p
+        tables = q * np.fft.ifft(taylor, n=q, axis=1)
+        self._cache[derivative] = tables
+        return tables
+
+    def _evaluate_fast(
+        self,
+        s: NDArray[np.float64],
+        derivative: _Derivative,
+        grid: tuple[float, float],
+        out: NDArray[np.float64],
+    ) -> None:
+        omega_0, step = grid
+        tables = self._tables(derivative, step)
+        q = tables.shape[1]
+        width = 2.0 * math.pi / (q * step)
+        centre_offset = 0.5 * (self.wavenumber_rad_m.size - 1) * step  # Omega_c - Omega_0
+        for start in range(0, s.size, _CHUNK_POSITIONS):
+            pos = s[start : start + _CHUNK_POSITIONS]
+            block = np.rint(pos / width)
+            t = pos - block * width
+            x = t / (0.5 * width)
+            m = np.mod(block, q).astype(np.intp)
+            acc = tables[_TAYLOR_TERMS - 1][m]
+            for p in range(_TAYLOR_TERMS - 2, -1, -1):
+                acc = acc * x + tables[p][m]
+            rotation = np.exp(1j * (omega_0 * pos + centre_offset * t))
+            out[start : start + _CHUNK_POSITIONS] = (rotation * acc).real
+
+
+def _check_seed(seed: object) -> int | None:
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ParameterError(f"seed={describe(seed)} is invalid; expected an int >= 0 or None")
+    return int(seed)
+
+
+def synthesize_profile(
+    spectrum: TrackSpectrum,
+    length_m: float,
+    *,
+    wavelength_band_m: tuple[float, float] = DEFAULT_WAVELENGTH_BAND_M,
+    seed: int | None = None,
+    n_components: int | None = None,
+) -> TrackProfile:
+    """Draw a seeded random-phase realisation of the track irregularity.
+
+    Spectral representation [1]_: ``K`` components at the centres of equal bins of the
+    band ``[2 pi/lmax, 2 pi/lmin]``, amplitude ``a_k = sqrt(2 v_k)`` with ``v_k`` the
+    variance of the bin (``(1/pi) int S dOmega``, eq. 68 convention of [2]_), phase
+    uniform in [0, 2 pi) from ``numpy.random.default_rng(seed)``. The profile's variance
+    equals ``track_variance(spectrum, wavelength_band_m)``; its sample variance over a
+    length scatters about it (chiefly the sum-frequency terms) by a fraction of order
+    ``1 / (length * Omega_lo)``.
+
+    Parameters
+    ----------
+    spectrum : TrackSpectrum
+        Track spectrum to draw from [m^2/(rad/m)].
+    length_m : float
+        Length over which the profile must not repeat [m].
+    wavelength_band_m : tuple of float, optional
+        ``(lmin, lmax)``, ``0 < lmin < lmax < inf`` [m].
+    seed : int or None, optional
+        Seed of the phases; None draws fresh entropy (not reproducible) [-].
+    n_components : int or None, optional
+        Number of components ``K``; default ``ceil((Omega_hi - Omega_lo) length / 2 pi)``
+        (the fewest for which the profile does not repeat over ``length_m``). Fewer
+        raise an AccuracyWarning [-].
+
+    Returns
+    -------
+    TrackProfile
+        The realisation, to be evaluated with ``elevation`` / ``slope`` [m].
+
+    References
+    ----------
+    .. [1] M. Shinozuka and G. Deodatis, Appl. Mech. Rev., vol. 44, no. 4, 1991.
+    .. [2] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
+    """
+    if not isinstance(spectrum, TrackSpectrum):
+        raise ParameterError(
+            f"spectrum={describe(spectrum)} is not a TrackSpectrum; expected the result of "
+            "railride.track.registry.track_spectrum()"
+        )
+    if isinstance(length_m, bool) or not isinstance(length_m, (int, float, np.number)):
+        raise ParameterError(f"length_m={describe(length_m)} is not a number; expected > 0 [m]")
+    length = float(length_m)
+    if not (math.isfinite(length) and length > 0.0):
+        raise ParameterError(f"length_m={describe(length_m)} is invalid; expected a finite > 0 [m]")
+    omega_lo, omega_hi = wavelength_band_to_wavenumbers(wavelength_band_m)
+    if omega_lo <= 0.0 or math.isinf(omega_hi):
+        raise ParameterError(
+            f"wavelength_band_m={describe(wavelength_band_m)} is invalid; expected a finite "
+            "band 0 < shortest < longest < inf [m]"
+        )
+    band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
+    needed = max(1, math.ceil((omega_hi - omega_lo) * length / (2.0 * math.pi) - 1e-9))
+    if n_components is None:
+        count = needed
+    else:
+        if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)):
+            raise ParameterError(
+                f"n_components={describe(n_components)} is not an int; expected an int >= 1"
+            )
+        count = int(n_components)
+        if count < 1:
+            raise ParameterError(f"n_components={count} is invalid; expected an int >= 1")
+        if count < needed:
+            warnings.warn(
+                f"n_components={count} < {needed}: the profile repeats every "
+                f"{2 * math.pi * count / (omega_hi - omega_lo):.4g} m, shorter than "
+                f"length_m={length:.4g} m",
+                AccuracyWarning,
+                stacklevel=2,
+            )
+    seed_value = _check_seed(seed)
+    step = (omega_hi - omega_lo) / count
+    edges = omega_lo + step * np.arange(count + 1)
+    edges[-1] = omega_hi
+    centres = omega_lo + step * (np.arange(count) + 0.5)
+    variance = spectrum.band_variance(edges[:-1], edges[1:])
+    rng = np.random.default_rng(seed_value)
+    phases = rng.uniform(0.0, 2.0 * math.pi, size=count)
+    return TrackProfile(
+        wavenumber_rad_m=centres,
+        amplitude_m=np.sqrt(2.0 * variance),
+        phase_rad=phases,
+        length_m=length,
+        wavelength_band_m=band,
+        spectrum_name=spectrum.name,
+        seed=seed_value,
+    )

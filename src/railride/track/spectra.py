@@ -1,0 +1,648 @@
+"""Track vertical-irregularity spectra: named models, user tables, conventions.
+
+One convention is used inside railride, that of the paper [1]_ (eqs. 62-64, 68): the
+spatial power spectral density ``S(Omega)`` of the vertical irregularity is given in
+m^2/(rad/m) over the wavenumber ``Omega >= 0`` [rad/m], and
+
+    variance = (1/pi) * integral_0^inf S(Omega) dOmega            [m^2].
+
+This equals a two-sided density over -inf..inf with the 1/(2 pi) Fourier convention,
+which is how the ORE B176 spectrum (eq. 62) is defined. The temporal PSD seen at speed
+``V`` [m/s] is ``G(omega) = S(omega / V) / V`` [m^2/(rad/s)], with the same 1/pi in its
+variance (eq. 64 of [1]_; eq. 63 prints S(omega/V) and drops the 1/V).
+
+Conversions between conventions (per rad/m or per cycle/m, one- or two-sided) and from
+spatial to temporal PSD are done in one place each, :func:`psd_to_railride` /
+:func:`psd_from_railride` and :func:`spatial_to_temporal_psd`; everything else calls them.
+
+Available spectra (see :func:`track_spectrum`):
+
+- ``"ore-b176-high"``, ``"ore-b176-low"`` -- eq. 62 of [1]_, high / low quality track,
+  aliases ``"german-low-interference"`` / ``"german-high-interference"``;
+- ``"fra-1"`` ... ``"fra-6"`` -- FRA track classes, vertical profile, after [2]_;
+- a path to a CSV table (see :func:`railride.track.table.read_track_spectrum_csv`).
+
+References
+----------
+.. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle Systems. Toronto,
+   ON, Canada: Academic Press, 1984, ch. 5.
+.. [3] A. Hamid, K. Rasmussen, M. Baluja and T.-L. Yang, "Analytical descriptions of
+   track geometry variations," U.S. DOT, Federal Railroad Administration, Rep.
+   DOT/FRA/ORD-83/03, 1983.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Literal, get_args
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import integrate
+
+from railride.errors import AccuracyWarning, ParameterError, describe
+
+__all__ = [
+    "DEFAULT_WAVELENGTH_BAND_M",
+    "FraSpectrum",
+    "FrequencyUnit",
+    "OreB176Spectrum",
+    "Sidedness",
+    "TabulatedSpectrum",
+    "TrackSpectrum",
+    "psd_from_railride",
+    "psd_to_railride",
+    "spatial_to_temporal_psd",
+    "to_wavenumber_rad_m",
+    "track_variance",
+]
+
+
+FrequencyUnit = Literal["rad/m", "cycle/m"]
+"""Spatial-frequency variable of a PSD: wavenumber [rad/m] or cycles per metre [1/m]."""
+
+Sidedness = Literal["one-sided", "two-sided", "railride"]
+"""Variance convention of a PSD ``P(x)`` over its frequency variable ``x``:
+``"one-sided"``: variance = int_0^inf P dx; ``"two-sided"``: variance =
+int_-inf^inf P dx = 2 int_0^inf P dx; ``"railride"``: variance = (1/pi) int_0^inf P dx."""
+
+FREQUENCY_UNITS: tuple[str, ...] = get_args(FrequencyUnit)
+SIDEDNESS_OPTIONS: tuple[str, ...] = get_args(Sidedness)
+
+DEFAULT_WAVELENGTH_BAND_M: tuple[float, float] = (1.0, 200.0)
+"""Default wavelength band (shortest, longest) of variances and synthetic profiles [m]."""
+
+_TWO_PI = 2.0 * math.pi
+
+
+# The one place where PSD conventions and the spatial -> temporal change are converted
+
+
+def _check_option(value: object, field_name: str, options: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value not in options:
+        raise ParameterError(
+            f"{field_name}={describe(value)} is not valid; expected one of "
+            + ", ".join(repr(o) for o in options)
+        )
+    return value
+
+
+def _psd_factor(frequency_unit: FrequencyUnit, sidedness: Sidedness) -> float:
+    """Return ``c`` such that ``S_railride(Omega) = c * P(x(Omega))``.
+
+    Equal variances in a band, ``(1/pi) int S dOmega = s * int P dx`` with ``s = 1``
+    (one-sided), ``s = 2`` (two-sided, even P) or ``s = 1/pi`` (railride) and
+    ``dx = dOmega / j`` (``j = 1`` for rad/m, ``j = 2 pi`` for cycle/m), give
+    ``c = pi * s / j``.
+    """
+    _check_option(frequency_unit, "frequency_unit", FREQUENCY_UNITS)
+    _check_option(sidedness, "sidedness", SIDEDNESS_OPTIONS)
+    side = {"one-sided": 1.0, "two-sided": 2.0, "railride": 1.0 / math.pi}[sidedness]
+    jacobian = 1.0 if frequency_unit == "rad/m" else _TWO_PI
+    return math.pi * side / jacobian
+
+
+def psd_to_railride(
+    psd_value: ArrayLike, *, frequency_unit: FrequencyUnit, sidedness: Sidedness
+) -> NDArray[np.float64]:
+    """Convert a spatial PSD from another convention to railride's.
+
+    The density is converted so that the variance in any band is unchanged:
+    ``S = pi * s / j * P`` with ``s`` = 1 (one-sided), 2 (two-sided) or 1/pi (railride),
+    and ``j`` = 1 (P per rad/m) or 2 pi (P per cycle/m). The abscissa is converted
+    separately by :func:`to_wavenumber_rad_m` (``Omega = 2 pi n``). Length units are
+    not touched: convert cm^2 or mm^2 to m^2 before.
+
+    Parameters
+    ----------
+    psd_value : array_like
+        PSD ``P`` in the source convention, per unit of ``frequency_unit``
+        [m^2/(rad/m)] or [m^2/(cycle/m)].
+    frequency_unit : {"rad/m", "cycle/m"}
+        Frequency variable ``P`` is a density over [-].
+    sidedness : {"one-sided", "two-sided", "railride"}
+        Variance convention of ``P`` (see :data:`Sidedness`) [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``S`` with variance = (1/pi) int_0^inf S dOmega, eq. 62 and 68 of [1]_
+        [m^2/(rad/m)].
+
+    References
+    ----------
+    .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
+    """
+    factor = _psd_factor(frequency_unit, sidedness)
+    return _as_float_array(psd_value, "psd_value") * factor
+
+
+def psd_from_railride(
+    spatial_psd_value: ArrayLike, *, frequency_unit: FrequencyUnit, sidedness: Sidedness
+) -> NDArray[np.float64]:
+    """Convert a railride spatial PSD to another convention (inverse of psd_to_railride).
+
+    Parameters
+    ----------
+    spatial_psd_value : array_like
+        ``S`` in railride's convention, variance = (1/pi) int_0^inf S dOmega
+        [m^2/(rad/m)].
+    frequency_unit : {"rad/m", "cycle/m"}
+        Frequency variable of the returned density [-].
+    sidedness : {"one-sided", "two-sided", "railride"}
+        Variance convention of the returned density [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        PSD in the requested convention [m^2/(rad/m)] or [m^2/(cycle/m)].
+    """
+    factor = _psd_factor(frequency_unit, sidedness)
+    return _as_float_array(spatial_psd_value, "spatial_psd_value") / factor
+
+
+def to_wavenumber_rad_m(frequency: ArrayLike, frequency_unit: FrequencyUnit) -> NDArray[np.float64]:
+    """Convert a spatial frequency to the wavenumber ``Omega = 2 pi / wavelength``.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Spatial frequency in ``frequency_unit`` [rad/m] or [cycle/m].
+    frequency_unit : {"rad/m", "cycle/m"}
+        Unit of ``frequency`` [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Wavenumber ``Omega`` [rad/m].
+    """
+    _check_option(frequency_unit, "frequency_unit", FREQUENCY_UNITS)
+    values = _as_float_array(frequency, "frequency")
+    return values * (_TWO_PI if frequency_unit == "cycle/m" else 1.0)
+
+
+def spatial_to_temporal_psd(spatial_psd_value: ArrayLike, speed_m_s: float) -> NDArray[np.float64]:
+    """Convert a spatial PSD sample to the temporal PSD at speed ``V``.
+
+    With ``omega = V * Omega``, equal variance in corresponding bands gives
+    ``G(omega) = S(omega / V) / V`` (eq. 64 of [1]_; eq. 63 omits the 1/V). Pass
+    ``S`` already evaluated at ``Omega = omega / V``. Both keep the 1/pi convention.
+
+    Parameters
+    ----------
+    spatial_psd_value : array_like
+        ``S(omega / V)`` [m^2/(rad/m)].
+    speed_m_s : float or array_like
+        Vehicle speed ``V`` > 0 [m/s]; an array broadcasts against ``spatial_psd_value``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``G(omega)`` [m^2/(rad/s)].
+
+    References
+    ----------
+    .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
+    """
+    if np.ndim(speed_m_s) == 0:
+        speed = _positive_float(speed_m_s, "speed_m_s")
+    else:
+        speed = _as_float_array(speed_m_s, "speed_m_s")
+        if not np.all(np.isfinite(speed)) or np.any(speed <= 0):
+            raise ParameterError(f"speed_m_s={describe(speed_m_s)}: expected speeds > 0 [m/s]")
+    return _as_float_array(spatial_psd_value, "spatial_psd_value") / speed
+
+
+# Validation helpers
+
+
+def _as_float_array(value: ArrayLike, field_name: str) -> NDArray[np.float64]:
+    if isinstance(value, (str, bytes)):
+        raise ParameterError(f"{field_name}={describe(value)} is not numeric; expected numbers")
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(
+            f"{field_name}={describe(value)} is not numeric; expected numbers"
+        ) from exc
+    if np.isnan(array).any():
+        raise ParameterError(f"{field_name}={describe(value)} contains NaN; expected numbers")
+    return array
+
+
+def _positive_float(value: object, field_name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ParameterError(
+            f"{field_name}={describe(value)} is not a number; expected a float > 0"
+        )
+    number = float(value)
+    if not (math.isfinite(number) and number > 0.0):
+        raise ParameterError(
+            f"{field_name}={describe(value)} is invalid; expected a finite value > 0"
+        )
+    return number
+
+
+def _wavenumbers(value: ArrayLike, field_name: str) -> NDArray[np.float64]:
+    array = _as_float_array(value, field_name)
+    if (array < 0.0).any():
+        raise ParameterError(
+            f"{field_name} contains negative values (min {float(array.min())!r}); expected "
+            "wavenumbers >= 0 [rad/m] (S is even, give |Omega|)"
+        )
+    return array
+
+
+def wavelength_band_to_wavenumbers(
+    wavelength_band_m: tuple[float, float], field_name: str = "wavelength_band_m"
+) -> tuple[float, float]:
+    """Validate a wavelength band and return the wavenumber band ``(2 pi/lmax, 2 pi/lmin)``.
+
+    Parameters
+    ----------
+    wavelength_band_m : tuple of float
+        ``(lmin, lmax)`` with ``0 <= lmin < lmax <= inf``; ``lmin = 0`` means up to
+        infinite wavenumber, ``lmax = inf`` down to zero wavenumber [m].
+    field_name : str
+        Name used in error messages [-].
+
+    Returns
+    -------
+    tuple of float
+        ``(Omega_lo, Omega_hi)`` [rad/m].
+    """
+    try:
+        lmin, lmax = (float(v) for v in wavelength_band_m)  # type: ignore[union-attr]
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(
+            f"{field_name}={describe(wavelength_band_m)} is invalid; expected a pair "
+            "(shortest, longest) wavelength [m]"
+        ) from exc
+    if math.isnan(lmin) or math.isnan(lmax) or not (0.0 <= lmin < lmax):
+        raise ParameterError(
+            f"{field_name}={describe(wavelength_band_m)} is invalid; expected "
+            "0 <= shortest < longest wavelength [m]"
+        )
+    omega_lo = 0.0 if math.isinf(lmax) else _TWO_PI / lmax
+    omega_hi = math.inf if lmin == 0.0 else _TWO_PI / lmin
+    return omega_lo, omega_hi
+
+
+def _lorentz_integral(
+    lo: NDArray[np.float64], hi: NDArray[np.float64], r: float
+) -> NDArray[np.float64]:
+    """Return ``int_lo^hi dOmega / (Omega^2 + r^2)`` without cancellation (hi may be inf)."""
+    with np.errstate(invalid="ignore"):
+        finite = (1.0 / r) * np.arctan2(r * (hi - lo), r * r + lo * hi)
+    to_inf = (1.0 / r) * np.arctan2(r, lo)
+    return np.where(np.isinf(hi), to_inf, finite)
+
+
+# Spectra
+
+
+@dataclass(frozen=True)
+class TrackSpectrum:
+    """Base class of a spatial PSD of the track vertical irregularity.
+
+    Subclasses implement ``_evaluate`` (``S`` at validated wavenumbers) and, where a
+    closed form exists, ``_integral`` (``int S dOmega`` over bins).
+
+    Attributes
+    ----------
+    name : str
+        Canonical name of the spectrum, or ``"file:<path>"`` for a table [-].
+    wavenumber_range_rad_m : tuple of float or None
+        Wavenumber range over which the spectrum is defined by its source; ``None``
+        if the formula holds for every ``Omega >= 0`` [rad/m].
+    """
+
+    name: str
+    wavenumber_range_rad_m: tuple[float, float] | None
+
+    def spatial_psd(self, wavenumber_rad_m: ArrayLike) -> NDArray[np.float64]:
+        """Evaluate the spatial PSD ``S(Omega)`` (railride convention, eq. 62 of Dumitriu [1]).
+
+        Parameters
+        ----------
+        wavenumber_rad_m : array_like
+            Wavenumber ``Omega >= 0`` [rad/m].
+
+        Returns
+        -------
+        numpy.ndarray
+            ``S(Omega)``, variance = (1/pi) int_0^inf S dOmega [m^2/(rad/m)].
+        """
+        omega = _wavenumbers(wavenumber_rad_m, "wavenumber_rad_m")
+        self._check_range(omega)
+        return self._evaluate(omega)
+
+    def temporal_psd(self, omega_rad_s: ArrayLike, speed_m_s: float) -> NDArray[np.float64]:
+        """Evaluate the temporal PSD ``G(omega) = S(omega / V) / V`` (eq. 64 of Dumitriu [1]).
+
+        Parameters
+        ----------
+        omega_rad_s : array_like
+            Angular frequency ``omega >= 0`` [rad/s].
+        speed_m_s : float
+            Vehicle speed ``V`` > 0 [m/s].
+
+        Returns
+        -------
+        numpy.ndarray
+            ``G(omega)``, variance = (1/pi) int_0^inf G domega [m^2/(rad/s)].
+        """
+        speed = _positive_float(speed_m_s, "speed_m_s")
+        omega = _wavenumbers(omega_rad_s, "omega_rad_s")
+        return spatial_to_temporal_psd(self.spatial_psd(omega / speed), speed)
+
+    def band_variance(
+        self, wavenumber_lo_rad_m: ArrayLike, wavenumber_hi_rad_m: ArrayLike
+    ) -> NDArray[np.float64]:
+        """Return the variance in wavenumber bins, ``(1/pi) int_lo^hi S dOmega``.
+
+        Closed forms are used where the spectrum has one (all built-in spectra); a
+        user subclass without one is integrated with ``scipy.integrate.quad``.
+
+        Parameters
+        ----------
+        wavenumber_lo_rad_m : array_like
+            Lower bin edges ``>= 0`` [rad/m].
+        wavenumber_hi_rad_m : array_like
+            Upper bin edges ``>= lo``, may be ``inf`` [rad/m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Variance of the irregularity in each bin (eq. 68 convention of Dumitriu [1]) [m^2].
+        """
+        lo = _wavenumbers(wavenumber_lo_rad_m, "wavenumber_lo_rad_m")
+        hi = _wavenumbers(wavenumber_hi_rad_m, "wavenumber_hi_rad_m")
+        try:
+            lo, hi = np.broadcast_arrays(lo, hi)
+        except ValueError as exc:
+            raise ParameterError(
+                f"wavenumber_lo_rad_m (shape {lo.shape}) and wavenumber_hi_rad_m (shape "
+                f"{hi.shape}) do not broadcast; expected matching shapes"
+            ) from exc
+        if (hi < lo).any():
+            raise ParameterError(
+                "wavenumber_hi_rad_m < wavenumber_lo_rad_m in some bins; expected lo <= hi"
+            )
+        edges = np.concatenate([lo.ravel(), hi.ravel()])
+        self._check_range(edges[np.isfinite(edges)])
+        if np.isinf(hi).any():
+            self._check_range(np.array([np.inf]))
+        return self._integral(lo, hi) / math.pi
+
+    # -- hooks for subclasses ----------------------------------------------------------
+
+    def _evaluate(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        raise NotImplementedError(f"{type(self).__name__} does not implement _evaluate")
+
+    def _integral(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        def integrand(x: float) -> float:
+            return float(self._evaluate(np.array([x]))[0])
+
+        out = np.empty(lo.shape)
+        for index in np.ndindex(lo.shape):
+            value, _ = integrate.quad(integrand, lo[index], hi[index], limit=200)
+            out[index] = value
+        return out
+
+    def _check_range(self, omega: NDArray[np.float64]) -> None:
+        rng = self.wavenumber_range_rad_m
+        if rng is None or omega.size == 0:
+            return
+        if (omega < rng[0]).any() or (omega > rng[1]).any():
+            warnings.warn(
+                f"track spectrum {self.name!r} is evaluated at wavenumbers "
+                f"{omega.min():.4g}..{omega.max():.4g} rad/m, outside its source range "
+                f"{rng[0]:.4g}..{rng[1]:.4g} rad/m; the values there are an extrapolation "
+                "of the fitted formula",
+                AccuracyWarning,
+                stacklevel=3,
+            )
+
+
+@dataclass(frozen=True)
+class OreB176Spectrum(TrackSpectrum):
+    """ORE B176 spectrum, eq. 62 of [1]_: ``S = A Oc^2 / ((O^2+Or^2)(O^2+Oc^2))``.
+
+    Attributes
+    ----------
+    a_rad_m : float
+        Track-quality coefficient ``A`` [rad m].
+    omega_c_rad_m : float
+        Cut-off wavenumber ``Omega_c`` [rad/m].
+    omega_r_rad_m : float
+        Cut-off wavenumber ``Omega_r`` [rad/m].
+
+    References
+    ----------
+    .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
+    """
+
+    a_rad_m: float
+    omega_c_rad_m: float
+    omega_r_rad_m: float
+
+    def _evaluate(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        o2 = omega * omega
+        oc2 = self.omega_c_rad_m**2
+        return self.a_rad_m * oc2 / ((o2 + self.omega_r_rad_m**2) * (o2 + oc2))
+
+    def _integral(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        # Partial fractions: Oc^2/((O^2+Or^2)(O^2+Oc^2)) = Oc^2/(Oc^2-Or^2) *
+        # [1/(O^2+Or^2) - 1/(O^2+Oc^2)].
+        oc, orr = self.omega_c_rad_m, self.omega_r_rad_m
+        scale = self.a_rad_m * oc * oc / (oc * oc - orr * orr)
+        return scale * (_lorentz_integral(lo, hi, orr) - _lorentz_integral(lo, hi, oc))
+
+
+@dataclass(frozen=True)
+class FraSpectrum(TrackSpectrum):
+    """FRA vertical-profile spectrum of [1]_ in railride's convention.
+
+    The source gives ``S_v(O) = k A_v Oc^2 / (O^2 (O^2 + Oc^2))`` in cm^2/(rad/m) with
+    ``A_v`` in cm^2 rad/m, one-sided over the wavenumber (variance = int_0^inf S_v dO).
+    The conversion (the only one, done in :func:`track_spectrum`) is
+    ``S = psd_to_railride(1e-4 S_v, frequency_unit="rad/m", sidedness="one-sided")
+    = pi * 1e-4 * S_v`` [m^2/(rad/m)]; ``coefficient_m2_rad_m`` holds
+    ``pi * 1e-4 * k * A_v``.
+
+    Attributes
+    ----------
+    track_class : int
+        FRA track class 1-6 [-].
+    coefficient_m2_rad_m : float
+        ``pi * 1e-4 * k * A_v``, the numerator constant in railride's convention
+        [m^2 rad/m].
+    omega_c_rad_m : float
+        Critical wavenumber ``Omega_c`` [rad/m].
+
+    References
+    ----------
+    .. [1] V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle Systems.
+       Academic Press, 1984, ch. 5.
+    """
+
+    track_class: int
+    coefficient_m2_rad_m: float
+    omega_c_rad_m: float
+
+    def _evaluate(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        o2 = omega * omega
+        oc2 = self.omega_c_rad_m**2
+        with np.errstate(divide="ignore"):
+            return self.coefficient_m2_rad_m * oc2 / (o2 * (o2 + oc2))
+
+    def _integral(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        # Oc^2/(O^2 (O^2+Oc^2)) = 1/O^2 - 1/(O^2+Oc^2); int 1/O^2 = (hi-lo)/(lo hi).
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = np.where(np.isinf(hi), 1.0 / lo, (hi - lo) / (lo * hi))
+        inv = np.where(hi == lo, 0.0, inv)
+        return self.coefficient_m2_rad_m * (inv - _lorentz_integral(lo, hi, self.omega_c_rad_m))
+
+
+@dataclass(frozen=True, eq=False)
+class TabulatedSpectrum(TrackSpectrum):
+    """Spatial PSD interpolated log-log from a table (railride convention).
+
+    Between nodes ``S`` is a power law, ``S = S_i (O / O_i)^p_i`` (linear in
+    log-log). Outside the table's range :meth:`spatial_psd` raises ParameterError
+    unless ``extrapolate`` is true; then the first / last segment's power law is
+    continued (log-log linear extrapolation of the end segments). Band variances are
+    integrated exactly over the power-law segments.
+
+    Attributes
+    ----------
+    wavenumber_table_rad_m : numpy.ndarray
+        Strictly increasing table wavenumbers > 0 [rad/m].
+    psd_table_m2_rad_m : numpy.ndarray
+        ``S`` at the table wavenumbers, railride convention [m^2/(rad/m)].
+    extrapolate : bool
+        Whether to continue the end segments beyond the table [-].
+    """
+
+    wavenumber_table_rad_m: NDArray[np.float64] = field(repr=False)
+    psd_table_m2_rad_m: NDArray[np.float64] = field(repr=False)
+    extrapolate: bool = False
+
+    def __post_init__(self) -> None:
+        x = np.asarray(self.wavenumber_table_rad_m, dtype=np.float64)
+        y = np.asarray(self.psd_table_m2_rad_m, dtype=np.float64)
+        if x.ndim != 1 or x.shape != y.shape or x.size < 2:
+            raise ParameterError(
+                f"table of {self.name!r}: wavenumbers shape {x.shape} and PSD shape "
+                f"{y.shape}; expected two 1-D arrays of equal length >= 2"
+            )
+        if not (np.isfinite(x).all() and (x > 0).all() and (np.diff(x) > 0).all()):
+            raise ParameterError(
+                f"table of {self.name!r}: wavenumbers must be finite, > 0 and strictly "
+                "increasing [rad/m]"
+            )
+        if not (np.isfinite(y).all() and (y > 0).all()):
+            raise ParameterError(f"table of {self.name!r}: PSD values must be finite and > 0")
+        x.setflags(write=False)
+        y.setflags(write=False)
+        object.__setattr__(self, "wavenumber_table_rad_m", x)
+        object.__setattr__(self, "psd_table_m2_rad_m", y)
+        object.__setattr__(self, "wavenumber_range_rad_m", (float(x[0]), float(x[-1])))
+        slopes = np.diff(np.log(y)) / np.diff(np.log(x))
+        seg = self._segment_integral(np.arange(x.size - 1), x[1:])
+        object.__setattr__(self, "_slopes", slopes)
+        object.__setattr__(self, "_cumulative", np.concatenate([[0.0], np.cumsum(seg)]))
+
+    def _check_range(self, omega: NDArray[np.float64]) -> None:
+        if self.extrapolate or omega.size == 0:
+            return
+        lo, hi = self.wavenumber_table_rad_m[0], self.wavenumber_table_rad_m[-1]
+        tol = 1e-12
+        outside = (omega < lo * (1 - tol)) | (omega > hi * (1 + tol))
+        if outside.any():
+            bad = float(omega[outside][0])
+            raise ParameterError(
+                f"track spectrum {self.name!r} has no data at wavenumber {bad!r} rad/m; "
+                f"expected {lo:.6g} <= wavenumber <= {hi:.6g} rad/m (the table's range), or "
+                "load it with extrapolate=True"
+            )
+
+    def _segment_index(self, omega: NDArray[np.float64]) -> NDArray[np.intp]:
+        x = self.wavenumber_table_rad_m
+        index = np.searchsorted(x, omega, side="right") - 1
+        return np.clip(index, 0, x.size - 2)
+
+    def _evaluate(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        index = self._segment_index(omega)
+        x, y = self.wavenumber_table_rad_m, self.psd_table_m2_rad_m
+        slopes: NDArray[np.float64] = self._slopes  # type: ignore[attr-defined]
+        with np.errstate(divide="ignore", over="ignore"):
+            return y[index] * np.power(omega / x[index], slopes[index])
+
+    def _segment_integral(
+        self, index: NDArray[np.intp], omega: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Return ``int_{x_i}^{omega} S dO`` on the power law of segment ``i``."""
+        x, y = self.wavenumber_table_rad_m, self.psd_table_m2_rad_m
+        slopes = np.diff(np.log(y)) / np.diff(np.log(x))
+        q = slopes[index] + 1.0
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            log_r = np.log(omega / x[index])
+            small = np.abs(q) < 1e-12
+            q_safe = np.where(small, 1.0, q)
+            # (r^q - 1)/q, and ln r in the limit q -> 0.
+            ratio = np.where(small, log_r, np.expm1(q_safe * log_r) / q_safe)
+        return y[index] * x[index] * ratio
+
+    def _antiderivative(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        index = self._segment_index(omega)
+        cumulative: NDArray[np.float64] = self._cumulative  # type: ignore[attr-defined]
+        return cumulative[index] + self._segment_integral(index, omega)
+
+    def _integral(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        with np.errstate(invalid="ignore"):
+            result = self._antiderivative(hi) - self._antiderivative(lo)
+        return np.where(hi == lo, 0.0, result)
+
+
+
+# Variance
+
+
+def track_variance(
+    spectrum: TrackSpectrum, wavelength_band_m: tuple[float, float] = DEFAULT_WAVELENGTH_BAND_M
+) -> float:
+    """Return the irregularity variance in a wavelength band, ``(1/pi) int S dOmega``.
+
+    The band ``(lmin, lmax)`` maps to ``Omega`` in ``[2 pi/lmax, 2 pi/lmin]``; the
+    1/pi is that of eqs. 62 and 68 of [1]_. Built-in spectra use closed forms.
+
+    Parameters
+    ----------
+    spectrum : TrackSpectrum
+        Track spectrum [m^2/(rad/m)].
+    wavelength_band_m : tuple of float, optional
+        ``(lmin, lmax)``, ``0 <= lmin < lmax <= inf`` [m].
+
+    Returns
+    -------
+    float
+        Variance of the vertical irregularity in the band [m^2].
+
+    References
+    ----------
+    .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
+    """
+    if not isinstance(spectrum, TrackSpectrum):
+        raise ParameterError(
+            f"spectrum={describe(spectrum)} is not a TrackSpectrum; expected the result of "
+            "track_spectrum()"
+        )
+    lo, hi = wavelength_band_to_wavenumbers(wavelength_band_m)
+    return float(spectrum.band_variance(np.array(lo), np.array(hi)))

@@ -1,0 +1,112 @@
+"""The comfort and psd commands (issue 3, item 7)."""
+
+import json
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from railride.cli import main
+from railride.frequency.psd import acceleration_psd
+from railride.frequency.response import partial_response
+from railride.model.vehicle import preset
+from railride.pipeline.ride import ride_comfort
+from railride.track.registry import track_spectrum
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_comfort_json_matches_the_library(capsys):
+    code, out, _ = run(capsys, "comfort", "--speed", "80,160", "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["vehicle"] == "coach" and data["track"] == "ore-b176-high"
+    assert data["band_hz"] == [0.0, 20.0]
+    ref = ride_comfort(preset(), np.array([80, 160]) / 3.6)
+    for i, row in enumerate(data["results"]):
+        assert row["speed_kmh"] == pytest.approx([80, 160][i])
+        for j, name in enumerate(("centre", "bogie1", "bogie2")):
+            p = row["points"][name]
+            assert p["x_m"] == pytest.approx(ref.x_m[j])
+            assert p["a_rms_m_s2"] == pytest.approx(ref.a_rms_m_s2[i, j], rel=1e-12)
+            assert p["n_mv"] == pytest.approx(ref.n_mv[i, j], rel=1e-12)
+            assert p["n_mv_en12299"] == pytest.approx(ref.n_mv_en12299[i, j], rel=1e-12)
+            assert p["wz"] == pytest.approx(ref.wz[i, j], rel=1e-12)
+            assert p["a_w_iso2631_m_s2"] == pytest.approx(ref.a_w_iso2631_m_s2[i, j], rel=1e-12)
+
+
+def test_comfort_speed_range_and_table(capsys):
+    code, out, _ = run(capsys, "comfort", "--speeds", "100:120:10", "--track", "fra-5",
+                       "--fmax", "15")
+    assert code == 0
+    rows = [line for line in out.splitlines() if line.strip().startswith(("100.0", "110.0",
+                                                                          "120.0"))]
+    assert len(rows) == 9
+    assert "fra-5" in out and "0-15 Hz" in out
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--speed", "0"], "'--speed': 0 km/h: expected a positive number"),
+    (["--speed", "80,x"], "'x' in '80,x': expected numbers in km/h"),
+    (["--speeds", "100:50:10"], "expected finite START <= STOP and STEP > 0"),
+    (["--speeds", "10:50"], "expected START:STOP:STEP"),
+    ([], "give exactly one of --speed"),
+    (["--speed", "80", "--speeds", "1:2:1"], "give exactly one of --speed"),
+    (["--speed", "80", "--fmax", "0"], "'--fmax': 0 Hz: expected a value greater"),
+    (["--speed", "80", "--rtol", "2"], "'--rtol': 2: expected a relative accuracy"),
+    (["--speed", "80", "--track", "ore"], "track spectrum 'ore' is neither a known name"),
+])
+def test_comfort_bad_input(capsys, args, message):
+    code, _, err = run(capsys, "comfort", *args)
+    assert code == 2 and err.count("\n") == 1 and message in err
+
+
+def test_psd_file(tmp_path, capsys):
+    out = tmp_path / "psd.csv"
+    code, stdout, _ = run(capsys, "psd", "--speed", "160", "--n", "201", "-o", str(out))
+    assert code == 0 and "(m/s^2)^2/Hz" in stdout
+    header = out.read_text().splitlines()[0].split(",")
+    assert header == ["frequency_hz", "track_psd_m2_per_hz", "centre_acc_psd_m2_s4_per_hz",
+                      "bogie1_acc_psd_m2_s4_per_hz", "bogie2_acc_psd_m2_s4_per_hz"]
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    f = np.linspace(0, 20, 201)
+    ref = acceleration_psd(partial_response(preset(), f).carbody(160 / 3.6),
+                           track_spectrum("ore-b176-high"))
+    assert_allclose(data[:, 2:].T, ref.acceleration_psd_m2_s4_hz, rtol=1e-10, atol=0)
+    code, _, err = run(capsys, "psd", "--speed", "160", "-o", str(out))
+    assert code == 2 and "refusing to overwrite" in err
+
+
+def test_sweep_csv_matches_the_library(tmp_path, capsys):
+    out = tmp_path / "sweep.csv"
+    code, stdout, _ = run(capsys, "sweep", "--parameter", "secondary.vertical_stiffness",
+                          "--values", "250 kN/m,0.35e6", "--speed", "120,200", "-o", str(out))
+    assert code == 0 and "2 values" in stdout
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:3] == ["secondary.vertical_stiffness [N/m]", "speed_kmh", "point_x_m"]
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert data.shape == (2 * 2 * 3, 9)
+    assert_allclose(np.unique(data[:, 0]), [2.5e5, 3.5e5], rtol=1e-12)
+    ref = ride_comfort(preset().replace(secondary__vertical_stiffness=3.5e5),
+                       np.array([120.0, 200.0]) / 3.6)
+    rows = data[data[:, 0] == 3.5e5]
+    assert_allclose(rows[:, 5], ref.n_mv.ravel(), rtol=1e-10)
+    assert_allclose(rows[:, 6], ref.n_mv_en12299.ravel(), rtol=1e-10)
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--parameter", "secondary.stiffness", "--values", "1"], "'secondary.stiffness': unknown"),
+    (["--parameter", "secondary.vertical_stiffness", "--values", "3 kg"],
+     "has units of kg"),
+    (["--parameter", "secondary.vertical_stiffness", "--values", "-1"],
+     "secondary.vertical_stiffness = -1.0: expected a positive value"),
+])
+def test_sweep_bad_input(tmp_path, capsys, args, message):
+    out = tmp_path / "s.csv"
+    code, _, err = run(capsys, "sweep", *args, "--speed", "100", "-o", str(out))
+    assert code == 2 and err.count("\n") == 1 and message in err
+    assert not out.exists()

@@ -1,0 +1,93 @@
+"""Adaptive band integration against closed forms (issue 3: integration without tuning).
+
+Two cases whose integrals are known exactly:
+
+* white noise through a single-DOF oscillator: ∫₀^∞ |H(f)|² df = π fₙ/(4ζ) for
+  H = 1/(1 − r² + 2iζr), r = f/fₙ (the classical result, e.g. Crandall & Mark, Random
+  Vibration in Mechanical Systems, 1963, eq 2.60 in ω form: ∫|H|²dω = πωₙ/(2ζ) over ±∞);
+* the ORE B176 track (eq 64, a rational spectrum) through a base-excited single-DOF
+  oscillator: the variance of the absolute displacement is C·P·Cᵀ with P from the
+  Lyapunov equation of the combined shaping-filter + oscillator state space.
+
+Both integrands decay fast enough that a finite band [0, B] misses a known, negligible
+tail (bounded below).
+"""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.linalg import solve_continuous_lyapunov
+
+from railride.frequency.quadrature import grid, integrate_band
+from railride.track.registry import track_spectrum
+
+
+def sdof(f, fn, zeta):
+    r = f / fn
+    return 1.0 / (1 - r**2 + 2j * zeta * r)
+
+
+@pytest.mark.parametrize("rtol", [1e-4, 1e-7])
+def test_white_noise_through_sdof(rtol):
+    cases = [(1.0, 0.02), (1.0, 0.3), (8.0, 0.05), (0.9, 0.005)]
+    band = (0.0, 400.0)
+
+    def integrand(level, f, idx):
+        return np.stack([[np.abs(sdof(f, *cases[i])) ** 2] for i in idx])
+
+    start = np.full(len(cases), 6)
+    out = integrate_band(integrand, start, band, rtol=rtol, max_level=22)
+    for i, (fn, zeta) in enumerate(cases):
+        exact = np.pi * fn / (4 * zeta)
+        tail = fn**4 / (3 * (band[1] ** 2 - fn**2) ** 1.5)  # ∫_B^∞ fn⁴/(f²−fn²)² df bound
+        actual = abs(out.values[i, 0] - (exact - tail)) / exact
+        assert out.converged[i]
+        assert out.rel_error[i] <= rtol
+        # the reported estimate bounds the true error (plus the tail's own size)
+        assert actual <= out.rel_error[i] + tail / exact, (fn, zeta, actual, out.rel_error[i])
+    # the lightly damped case needed a finer grid than the heavily damped one
+    assert out.n_points[3] > out.n_points[1]
+
+
+@pytest.mark.parametrize("speed", [10.0, 60.0])
+def test_ore_track_through_base_excited_sdof(speed):
+    fn, zeta = 1.1, 0.2
+    wn = 2 * np.pi * fn
+    track = track_spectrum("ore-b176-high")
+    # ORE eq 62 constants via the spectrum itself: S(Ω) = A Ωc²/((Ω²+Ωr²)(Ω²+Ωc²))
+    oc, orr = 0.8246, 0.0206
+    a_coef = float(np.squeeze(track.spatial_psd(0.0))) * orr**2  # S(0) = A/Ωr²
+    assert_allclose(a_coef, 4.032e-7, rtol=1e-12)  # eq 62, high-quality track
+    # Temporal one-sided PSD per Hz: 2·S(ω/V)/V = |K/((iω+VΩc)(iω+VΩr))|²·q with q = 1
+    k = np.sqrt(2 * a_coef * oc**2 * speed**3)
+    A = np.array([
+        [0, 1, 0, 0],
+        [-(speed * oc) * (speed * orr), -speed * (oc + orr), 0, 0],
+        [0, 0, 0, 1],
+        [wn**2 * k, 2 * zeta * wn * k, -(wn**2), -2 * zeta * wn],
+    ])
+    B = np.array([[0.0], [1.0], [0.0], [0.0]])
+    # y = k·x1 is the irregularity; the mass obeys z'' = -2ζωn(z' - y') - ωn²(z - y)
+    C = np.array([[0.0, 0.0, 1.0, 0.0]])
+    # one-sided white noise density q = 1 per Hz ↔ E[w(t)w(s)] = (1/2) δ(t - s)
+    P = solve_continuous_lyapunov(A, -0.5 * B @ B.T)
+    exact = float((C @ P @ C.T)[0, 0])
+
+    band = (0.0, 200.0)
+
+    def integrand(level, f, idx):
+        w = 2 * np.pi * f
+        g = 2 * track.spatial_psd(w / speed) / speed
+        t = (wn**2 + 2j * zeta * wn * w) / (wn**2 - w**2 + 2j * zeta * wn * w)
+        return (np.abs(t) ** 2 * g)[None, None, :]
+
+    out = integrate_band(integrand, np.array([8]), band, rtol=1e-8, max_level=22)
+    # tail beyond B: |T|²G ≤ (2ζ fn/f)²·(k/ω²)²… below 1e-12 relative here
+    assert_allclose(out.values[0, 0], exact, rtol=max(1e-8, out.rel_error[0]))
+    assert out.rel_error[0] <= 1e-8
+
+
+def test_grid_levels_are_nested():
+    coarse, fine = grid((0.0, 20.0), 4), grid((0.0, 20.0), 5)
+    assert_allclose(fine[::2], coarse, rtol=0, atol=0)
+    assert coarse.size == 17
