@@ -6,15 +6,15 @@ primary text it says so.
 
 References
 ----------
-.. [1] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
-.. [2] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
-   whole-body vibration - Part 1: General requirements", ISO, 1997.
+.. [1] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
+.. [2] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997.
 .. [3] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
 .. [4] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -1,91 +1,44 @@
 """Ride-comfort measures from a one-sided acceleration power spectral density.
 
 Every function takes a frequency grid ``frequency_hz`` [Hz] (ascending, 1-D) and a one-sided
-acceleration PSD ``psd`` [(m s⁻²)² Hz⁻¹] on it, with variance = ∫₀^∞ psd df, and an
-optional leading batch axis: ``psd`` may have shape (..., n_freq). Integrals are trapezoid
-sums on the given grid, so the caller controls the resolution.
-
-PSD convention. The paper [1] writes the variance as (1/π)∫₀^∞ G(ω) dω (eq 68). Since
-dω = 2π df, (1/π)∫G dω = ∫ 2·G df, so the one-sided PSD in Hz used here is
-G_f(f) = 2·G(ω = 2πf). The pipeline converts before calling this module.
+acceleration PSD ``psd`` [(m s⁻²)² Hz⁻¹] on it, with variance = ∫₀^∞ psd df (the pipeline
+converts the paper's (1/π)∫G dω convention before calling), and an optional leading batch
+axis: ``psd`` may have shape (..., n_freq). Integrals are trapezoid sums on the given grid,
+so the caller controls the resolution.
 
 Measures implemented
 --------------------
-* :func:`weighted_rms` — sqrt(∫|W|² psd df), eq 68 of [1] with a weighting.
-* :func:`nmv_gaussian_quantile` — the paper's eq 72, N_MV = 6·Φ⁻¹(0.95)·a_w: the 95 %
-  quantile of the *instantaneous* weighted acceleration of a Gaussian process.
-* :func:`window_rms_p95` / :func:`window_rms_p95_gamma` and :func:`mean_comfort_standard` —
-  the EN 12299 definition [2]: the 95th percentile of consecutive 5 s RMS values, estimated
-  from the PSD (DESIGN.md slip 5; the two are never substituted for each other).
-* :func:`comfort_verdict` — the EN 12299 comfort scale.
-* :func:`sperling_index` — Sperling's Wz [3], [4] in its spectral (PSD) form.
-* :func:`iso2631_weighted_rms` — ISO 2631-1 a_w with Wk [5].
+* :func:`weighted_rms` -- eq 68 of [1] with a weighting.
+* :func:`nmv_gaussian_quantile` -- the paper's eq 72, N_MV = 6·Φ⁻¹(0.95)·a_w.
+* :func:`window_rms_p95` / :func:`window_rms_p95_gamma` and :func:`mean_comfort_standard` --
+  the EN 12299 definition [2]: the 95th percentile of consecutive 5 s RMS values,
+  estimated from the PSD by a Karhunen-Loève expansion [6], [7]. Eq 72 and this method are
+  never substituted for each other (docs/slips.md, slip 5).
+* :func:`comfort_verdict` -- the EN 12299 comfort scale.
+* :func:`sperling_index` -- Sperling's Wz [3], [4] in its spectral (PSD) form.
+* :func:`iso2631_weighted_rms` -- ISO 2631-1 a_w with Wk [5].
 
-Distribution of the 5 s mean square (derivation)
-------------------------------------------------
-Let y(t) be the weighted acceleration, a stationary zero-mean Gaussian process with
-one-sided PSD G(f) and autocovariance R(τ) = ∫₀^∞ G(f) cos(2πfτ) df. Over one window
-[0, T] the Karhunen-Loève expansion y(t) = Σₖ sqrt(λₖ) ξₖ φₖ(t), with (λₖ, φₖ) the
-eigenpairs of the covariance operator (Rφ)(t) = ∫₀^T R(t − s) φ(s) ds and ξₖ iid N(0, 1),
-gives, by orthonormality of the φₖ,
-
-    m = (1/T) ∫₀^T y² dt = Σₖ (λₖ/T) ξₖ²,
-
-a weighted sum of independent χ²(1) variables; E[m] = Σλₖ/T = R(0) = σ² and
-var[m] = 2Σλₖ²/T². The EN 12299 a_P95 is the 95th percentile of the RMS values of many
-consecutive windows; for a stationary ergodic process the empirical percentile converges to
-the 0.95 quantile of the distribution of *one* window's sqrt(m) (windows need not be long
-compared with the correlation time, and neighbouring windows may be correlated: that only
-slows the convergence, it does not bias the limit). Hence a_P95 = sqrt(q₀.₉₅(m)).
-
-Numerics (:func:`window_rms_p95`):
-
-1. Eigenvalues by Nyström discretisation of R on a midpoint grid of n nodes on [0, T]
-   (:func:`karhunen_loeve_eigenvalues`); the matrix h·R(tᵢ − tⱼ) is symmetric Toeplitz and
-   therefore centrosymmetric, so it splits into two half-size symmetric problems. Its
-   eigenvalues are exactly the KL eigenvalues of the window mean square of the process
-   sampled at 1/h, and the trace Σλ = T·σ² is reproduced exactly.
-2. n is chosen from the bandwidth: the kernel is the part of G below f_L = n/(4T), so the
-   sampling rate n/T is four times the highest frequency kept (no aliasing). n is the
-   smallest even number ≥ 4·f₉₉·T (f₉₉: frequency below which all but 10⁻⁴ of the variance
-   lies), clipped to [32, 256]. Content above f_L (only when the cap is hit) is treated as
-   broad band: mean ∫G df and variance ∫G² df / T (the long-window Szegő limit).
-3. The largest 40 eigenvalues are kept exactly; the rest and the part above f_L are lumped
-   into one gamma variable with the same mean and variance (moment matching of a sum of
-   many small terms).
-4. The quantile: a Lugannani-Rice saddle-point solve [6] gives a starting value and the
-   saddle point s₀; it is refined by three Newton steps on the exact inversion integral
-   (Gil-Pelaez / Imhof [7] type) P(m > x) = (1/2πi)∫ M(s) e^{−sx} ds/s, M the moment
-   generating function, taken along the parabola s(t) = s₀ + κt² + it. The parabola meets
-   the real axis only at s₀, so no singularity (s = 0, s = T/(2λₖ)) is crossed, and
-   e^{−sx} makes the integrand decay like e^{−κxt²} without the oscillation of Imhof's
-   real-line integral; the trapezoid rule (200 nodes) then converges exponentially.
-
-Accuracy (measured in tests/test_comfort.py): against closed-form gamma and χ² quantiles the
-inversion agrees to round-off (< 1e-10 relative); the Ornstein-Uhlenbeck KL eigenvalues
-are reproduced to 4e-5 (n = 256, error ∝ 1/n); doubling the Nyström cap changes a_P95 by
-< 1e-3 (2e-5 for a 1.2 Hz + 9 Hz spectrum, 2e-3 with a cap of 128); Monte Carlo of 20 000
-exactly simulated windows agrees within 4 binomial standard errors. Cost: about 3 ms per
-spectrum at n = 256 (1.2 ms of it the two 128×128 eigenvalue problems), vectorised over
-the batch axis; lower ``max_nodes`` to trade accuracy for speed.
+The derivation of the a_P95 method and its numerics are in docs/theory.md ("EN 12299 a_P95
+from a PSD"); its measured accuracy (10⁻³ relative at the default node cap) and the tests
+that measure it are in docs/accuracy.md, section 2.
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
 .. [3] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
-.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
-   KTH Stockholm, TRITA-FKT 2000:28, 2000.
-.. [5] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
-   whole-body vibration - Part 1: General requirements", ISO, 1997.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains," Ph.D.
+   dissertation, KTH, Stockholm, Sweden, TRITA-FKT 2000:28, 2000.
+.. [5] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997.
 .. [6] R. Lugannani and S. Rice, "Saddle point approximation for the distribution of the
-   sum of independent random variables", Adv. Appl. Probab. 12 (1980) 475-490.
-.. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables",
-   Biometrika 48 (1961) 419-426.
+   sum of independent random variables," Adv. Appl. Probab., vol. 12, pp. 475-490, 1980.
+.. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables,"
+   Biometrika, vol. 48, pp. 419-426, 1961.
 """
 
 from __future__ import annotations

@@ -1,40 +1,35 @@
 """Constants of the ride-comfort frequency weightings.
 
-Every constant is tagged with its source: the paper's equation number [1], the clause or
-table of the standard [2]-[5], or Sperling's published weighting curve [6], [7].
-Frequencies in [Hz]; quality factors Q and gains K are dimensionless.
-
-The weightings are products of second-order factors in the Laplace variable s:
-
-* band limiting, high-pass f1 and low-pass f2 (eq. 70 of [1]; ISO 2631-1 Annex A [3]);
-* acceleration-velocity transition (f3, f4, Q4) (eq. 71 of [1]; ISO 8041 Table 3 [4]);
-* upward step (f5, Q5, f6, Q6) with gain K.
-
-In the ISO 8041 normalisation the upward step is ``K * (w5/w6)^2 * N5(s)/N6(s)`` with
-monic quadratics, so its low-frequency gain is ``K (f5/f6)^2`` and its high-frequency
-gain ``K``; EN 12299 [2] and the paper [1] write the same factor with its DC gain
-``K_EN`` = 0.4 instead. For Wb the two meet: 1.024 * (2.5/4)^2 = 0.4 exactly.
+Every constant is tagged with its source: the paper's equation number (eqs 70-71 of [1]),
+the clause or table of the standard [2]-[5], or Sperling's published weighting curve [6],
+[7]. Frequencies in [Hz]; quality factors Q and gains K are dimensionless [-]. The
+weightings are products of second-order factors: band limiting (f1, f2), the
+acceleration-velocity transition (f3, f4, Q4) and the upward step (f5, Q5, f6, Q6) with
+gain K, in the ISO 8041 normalisation; how it relates to the EN 12299 / paper form
+(K_EN = 0.4) is in docs/theory.md ("Frequency weightings").
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-       vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol.
-       Review, vol. 8, no. 4, pp. 24-31, 2015, eqs. 70-71.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers -
-       Measurement and evaluation", CEN, Annex A (weighting Wb, Wd).
-.. [3] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure
-       to whole-body vibration - Part 1: General requirements", Annex A, Table A.2.
-.. [4] ISO 8041:2005, "Human response to vibration - Measuring instrumentation",
-       Table 3 (parameters of the frequency weightings), reproduced in Larson Davis,
-       "HVM200 Reference Manual", Table 3.1.
-.. [5] ISO 2631-4:2001, "... Part 4: Guidelines for the evaluation of the effects of
-       vibration and rotational motion on passenger and crew comfort in fixed-guideway
-       transport systems", Annex A, Table A.1.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015, eqs 70-71.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009, Annex A (weighting Wb, Wd).
+.. [3] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997, Annex A,
+   Table A.2.
+.. [4] Human Response to Vibration - Measuring Instrumentation, ISO 8041:2005, ISO, 2005,
+   Table 3 (parameters of the frequency weightings), reproduced in Larson Davis,
+   "HVM200 Reference Manual," Table 3.1.
+.. [5] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 4: Guidelines for the Evaluation of the Effects of Vibration and
+   Rotational Motion on Passenger and Crew Comfort in Fixed-Guideway Transport Systems,
+   ISO 2631-4:2001, ISO, 2001, Annex A, Table A.1.
 .. [6] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-       Schienenfahrzeugen", Glasers Annalen, vol. 80, pp. 314-320, 1956.
-.. [7] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
-       KTH Stockholm, 2000, Sperling's weighting B(f) (vertical; lateral = 1.25 x
-       vertical).
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [7] J. Forstberg, "Ride comfort and motion sickness in tilting trains," Ph.D.
+   dissertation, KTH, Stockholm, Sweden, 2000, Sperling's weighting B(f) (vertical;
+   lateral = 1.25 x vertical).
 """
 
 from __future__ import annotations

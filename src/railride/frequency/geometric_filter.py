@@ -1,20 +1,19 @@
 """Geometric filtering: how the four delayed axle inputs excite the two systems.
 
-Implements eqs 17, 18, 28 and 30–35 of Dumitriu [1]. Axles are numbered 1..4 from the
-front; their positions relative to the carbody centre are
-d = (ac + ab, ac − ab, −ac + ab, −ac − ab) [m], and the irregularity at axle j is
-ηj(t) = η0·exp(iω(t + dj/V)) (eq 28): the leading axle sees the track first, and the
-phase reference is the irregularity under the carbody centre.
-
-The characteristics Hf± are those of eqs 32–33 (|Hf1⁺(0)| = 4). Eqs 34–35 drop the factor
-1/4 that eqs 30–31 carry; the excitation vectors are therefore η± = (η0/4)·Hf±
-(DESIGN.md, slip 1), applied in :func:`excitation_sym` / :func:`excitation_anti`.
+Implements eqs 17, 18, 28 and 30-35 of [1]. Axles are numbered 1..4 from the front, at
+d = (ac + ab, ac − ab, −ac + ab, −ac − ab) [m] from the carbody centre, and the
+irregularity at axle j is ηj(t) = η0·exp(iω(t + dj/V)) (eq 28): the leading axle sees the
+track first, and the phase reference is the irregularity under the carbody centre. The
+characteristics Hf± are those of eqs 32-33 (|Hf1⁺(0)| = 4); the excitation vectors are
+η± = (η0/4)·Hf± (docs/slips.md, slip 1), applied in :func:`excitation_sym` /
+:func:`excitation_anti`. Equations and closed-form zeros: docs/theory.md ("Geometric
+filtering").
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -1,22 +1,17 @@
 """Integration over a frequency band to a requested accuracy, for many cases at once.
 
-Composite Simpson rule on nested uniform grids of 2ᵏ + 1 points over the band. For each
-case (a speed, say) the grid is refined by halving the step until the values on h and 2h
-agree: the error estimate
-
-    e = |S_h − S_2h| / |S_h|
-
-is, in the asymptotic regime, about 15 times the actual error of S_h (Simpson's error
-∝ h⁴), so it is a conservative bound; it is taken as the maximum over every quantity
-integrated for that case. Cases start at their own level and refine independently; the
-integrand is asked only for the cases still unconverged, in chunks, so that work and
-memory follow what each case needs.
+:func:`integrate_band` applies the composite Simpson rule on nested uniform grids of
+2ᵏ + 1 points (:func:`grid`) and halves the step for each case (a speed, say) until the
+values on h and 2h agree to ``rtol``; cases refine independently and the integrand is asked
+only for the unconverged ones, in chunks. The error estimate |S_h − S_2h| / |S_h| and why
+it is conservative (about 15 times the actual error of S_h) are in docs/accuracy.md,
+section 1 [1].
 
 References
 ----------
-.. [1] P. J. Davis and P. Rabinowitz, *Methods of Numerical Integration*, 2nd ed.,
-   Academic Press, 1984, §2.2 (Simpson's rule) and §6.3 (error estimates from nested
-   rules).
+.. [1] P. J. Davis and P. Rabinowitz, Methods of Numerical Integration, 2nd ed. Orlando,
+   FL, USA: Academic Press, 1984, §2.2 (Simpson's rule) and §6.3 (error estimates from
+   nested rules).
 """
 
 from __future__ import annotations

@@ -1,18 +1,16 @@
-"""Free-free Euler–Bernoulli beam: the carbody's bending modes.
+"""Free-free Euler-Bernoulli beam: the carbody's bending modes.
 
-Implements eqs 2, 3 and 11 of Dumitriu [1] and the Kelvin–Voigt modal damping implied by
-eq 4. Mode indices follow the paper: ``n = 2`` is the first (symmetric) bending mode,
-``n = 3`` the first antisymmetric one; ``n = 0, 1`` would be the rigid bounce and pitch,
-which the model treats separately.
-
-The abscissa ``x`` runs from the rear end of the carbody (``x = 0``) to the front end
-(``x = L``).
+Implements eqs 2, 3 and 11 of [1] and the Kelvin-Voigt modal damping implied by eq 4.
+Mode indices follow the paper: ``n = 2`` is the first (symmetric) bending mode, ``n = 3``
+the first antisymmetric one; ``n = 0, 1`` would be the rigid bounce and pitch, which the
+model treats separately. The abscissa ``x`` [m] runs from the rear end of the carbody
+(``x = 0``) to the front end (``x = L``). Equations: docs/theory.md ("The carbody beam").
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -3,13 +3,12 @@
 A vehicle is described by four groups of parameters that mirror the TOML schema:
 ``[carbody]``, ``[bogie]``, ``[secondary]`` (per bogie: two vertical springs and two
 longitudinal links) and ``[primary]`` (per axle: two springs). Per-side values are given,
-as in Dumitriu [1] §2: one secondary spring is kzc, one longitudinal link kxc, one primary
-spring kzb. Internally every value is SI; files may give strings with units
-(``"300 kN/m"``), converted by :func:`railride.units.to_si` and checked for dimension.
-
-The carbody's bending is given either by its stiffness EI or by its first bending
-frequency, and its structural damping either by µI or by the damping ratio of the first
-bending mode; the object stores EI and µI and derives the rest.
+as in [1] §2: one secondary spring is kzc, one longitudinal link kxc, one primary spring
+kzb. Internally every value is SI; files may give strings with units (``"300 kN/m"``),
+converted by :func:`railride.units.to_si` and checked for dimension. The carbody's bending
+is given either by EI or by its first bending frequency, and its structural damping either
+by µI or by the damping ratio of the first bending mode; the object stores EI and µI and
+derives the rest (eqs 2-4). Every symbol with its unit: docs/nomenclature.md.
 
 The preset ``coach`` is a representative passenger coach made up for railride's examples
 and tests; it is not taken from a publication.
@@ -17,8 +16,8 @@ and tests; it is not taken from a publication.
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

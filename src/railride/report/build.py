@@ -1,11 +1,11 @@
 """The main job: a self-contained HTML report of a vehicle's vertical ride.
 
-:func:`write_report` runs the whole pipeline of Dumitriu [1] for one vehicle and one
-track and writes, into one folder:
+:func:`write_report` runs the whole pipeline of [1] for one vehicle and one track and
+writes, into one folder:
 
 - ``index.html``: every figure embedded as a PNG data URI, the tables and the notes on
-  the model; no script, no external style sheet, font or image, so it opens from disk
-  with no network;
+  the model and the paper's slips (docs/slips.md); no script, no external style sheet,
+  font or image, so it opens from disk with no network;
 - each figure as ``<name>.png`` and ``<name>.svg`` and the data behind it as
   ``<name>.csv`` (one header line, every column named with its unit in brackets);
 - the tables as ``vehicle.csv``, ``modes.csv`` and ``comfort.csv``.
@@ -19,10 +19,10 @@ file. Every file is written to a temporary name and moved into place when comple
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
 """
 
 from __future__ import annotations

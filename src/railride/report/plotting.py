@@ -1,9 +1,9 @@
 """Figures of the model's results (matplotlib, safe without a display).
 
-Every function draws one figure of the pipeline of Dumitriu [1]: the geometric filtering
-(eqs 32–33), the partial response functions (eqs 49–60), the carbody response functions
+Every function draws one figure of the pipeline of [1]: the geometric filtering
+(eqs 32-33), the partial response functions (eqs 49-60), the carbody response functions
 (eqs 47, 51), the acceleration PSDs (eq 67) and the comfort measures against speed
-(eqs 68–72 and EN 12299 [2]). They take ``ax=None`` (or ``axes=None`` for multi-panel
+(eqs 68-72 and EN 12299 [2]). They take ``ax=None`` (or ``axes=None`` for multi-panel
 figures): without one they create a :class:`matplotlib.figure.Figure` of their own
 (no pyplot, so no global state and no display needed), and return the Axes (or the
 Figure for multi-panel plots).
@@ -17,10 +17,10 @@ shown in km/h: this module is a user-interface boundary and converts with
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
 """
 
 from __future__ import annotations

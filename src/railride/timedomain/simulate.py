@@ -1,72 +1,29 @@
 """Time-domain simulation of the vehicle running at constant speed over a track profile.
 
-The two independent 4-DOF systems of eqs 21–22 of Dumitriu [1],
+Integrates the two independent 4-DOF systems of eqs 21-22 of [1],
 
     M± p̈± + C± ṗ± + K± p± = P η̇± + R η±,
 
-are taken from :func:`railride.model.assembly.assemble_model` (the same matrices as the
-frequency-domain path) and integrated in state space. The inputs are the irregularity
-η_j(t) and its rate η̇_j(t) at the four axles (axle 1 leading), at the exact positions
-s0 + V·t + d_j with d = (ac+ab, ac−ab, −ac+ab, −ac−ab) (eq 23; no delay is rounded to a
-sample), combined into η± by eqs 17–18 *with the factor 1/4* of eqs 30–31 (DESIGN.md,
-slip 1).
+with the matrices of :func:`railride.model.assembly.assemble_model` (the same as the
+frequency-domain path), driven by the irregularity and its rate at the four axles at their
+exact positions (eq 23), combined by eqs 17-18 with the factor 1/4 of eqs 30-31
+(docs/slips.md, slip 1). Each modal coordinate of the state space is integrated exactly
+for a piecewise-cubic Hermite input (an exponential integrator [2]); the acceleration comes
+from the equations of motion, not from differences. :func:`simulate` runs in from static
+equilibrium over :func:`default_run_in` and refuses a profile whose declared band reaches
+fs/2; :func:`simulate_axle_inputs` takes the axle inputs directly.
 
-State space
------------
-The rate input η̇ is removed from the state equation by the state x = [p, ṗ − M⁻¹P η]:
-
-    ẋ = A x + B η,   A = [[0, I], [−M⁻¹K, −M⁻¹C]],   B = [[M⁻¹P], [M⁻¹(R − C M⁻¹P)]],
-
-so that the only input is η(t), a smooth function whose time derivative η̇ is known at
-every sample. The carbody acceleration comes from the equations of motion at each sample,
-p̈ = M⁻¹(−K p − C ṗ + P η̇ + R η), never from differentiating the displacement.
-
-Discretisation
---------------
-A is diagonalised (A = V Λ V⁻¹; the condition number of V is checked) and each modal
-coordinate is integrated *exactly* for an input that is the piecewise-cubic Hermite
-interpolant of the samples of η and η̇ (value and slope matched at every sample): an
-exponential integrator [2]. The per-step weights are the φ-functions φ₁…φ₄ of λh,
-computed by the exponential of an augmented 5×5 matrix (no cancellation at small λh).
-The first-order complex recursions run in :func:`scipy.signal.lfilter`, one call per
-modal coordinate per chunk, no Python loop per time step; of each complex-conjugate pair
-only one coordinate is integrated (the other is its conjugate for real input).
-
-The only approximation is the input interpolation, of order h⁴. For an input component
-at frequency f the relative error of the response is (2πf/fs)⁴/720 to leading order (the
-h⁵η⁗/720 term of the corrected trapezoidal rule). Measured on the preset coach against
-the frequency-domain response (tests/test_simulate.py) at fs = 200 Hz: 1.35e-5 at 10 Hz,
-1.75e-6 at 6 Hz, below 1e-8 at 1 Hz, and 16 times less per halving of the step. A
-first-order hold of η and η̇ (``scipy.signal.cont2discrete(..., method="foh")``) would be
-second order, with an error ≈ (πf/fs)²/3 = 8e-3 at 10 Hz and fs = 200 Hz.
-
-Sampling and band
------------------
-Components of the irregularity above fs/2 are not resolved: the Hermite interpolant of
-their samples is not the component. :func:`simulate` therefore raises ParameterError when
-the profile declares a wavelength band (``profile.wavelength_band_m``, as
-:class:`railride.track.profile.TrackProfile` does) whose shortest wavelength gives
-V/λ_min ≥ fs/2. Below that, input components at f carry the error (2πf/fs)⁴/720: 0.85 %
-at fs/4 and 1.3 % at 55.6 Hz (λ = 1 m at 200 km/h) for fs = 200 Hz. No warning is given
-for that, because the carbody response there is attenuated by orders of magnitude by the
-suspension and the geometric filtering; raise fs_hz if the short waves matter. Profiles
-without a declared band are not checked.
-
-Start-up transient
-------------------
-:func:`simulate` starts from the static equilibrium under the first input sample and runs
-in over the track behind the start position for ``run_in_s`` before t = 0 (default:
-:func:`default_run_in`, the time for the slowest mode's transient to decay by a factor
-1e8, i.e. ln(1e8)/σ_min ≈ 18.4 slowest decay times). :func:`simulate_axle_inputs` starts
-from the static equilibrium under its first sample, without run-in.
+The state space, the discretisation, the band limit and the start-up are derived in
+docs/theory.md ("Time-domain simulation"); the error model (2πf/fs)⁴/720 and its
+measurement against the frequency domain in docs/accuracy.md, section 3.
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] M. Hochbruck and A. Ostermann, "Exponential integrators", Acta Numerica 19
-   (2010) 209-286.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] M. Hochbruck and A. Ostermann, "Exponential integrators," Acta Numerica, vol. 19,
+   pp. 209-286, 2010.
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """Constants of the published track vertical-irregularity spectra.
 
 Every constant is given in the units and convention of its source and tagged with the
-equation or table it comes from. The conversion to railride's convention (SI units,
-``variance = (1/pi) * integral_0^inf S(Omega) dOmega`` with ``Omega`` in rad/m) is done
-in one place only, :mod:`railride.track.spectra`; nothing here is pre-converted except where the
-name says so.
+equation or table it comes from (eq 62 of [1]; [2], [3]). The conversion to railride's
+convention (SI units, ``variance = (1/pi) * integral_0^inf S(Omega) dOmega`` with
+``Omega`` in [rad m⁻¹], docs/theory.md "Track irregularities") is done in one place only,
+:mod:`railride.track.spectra`; nothing here is pre-converted except where the name says so.
 
 References
 ----------

@@ -1,31 +1,15 @@
 """Synthetic track vertical-irregularity profiles drawn from a track spectrum.
 
-A profile is a sum of cosines with deterministic amplitudes and random phases [1]_, [2]_:
+A profile is a sum of cosines with deterministic amplitudes and random phases [1]_, [2]_,
+``eta(s) = sum_k a_k cos(Omega_k s + phi_k)`` on a uniform wavenumber grid; each amplitude
+carries the exact variance of its bin in railride's convention (eq 68 of [3]_), so the
+profile's variance equals :func:`railride.track.spectra.track_variance` over the band to
+round-off, and by default it does not repeat over the requested length.
+:meth:`TrackProfile.elevation` evaluates it exactly (no interpolation) at any position, by
+FFTs done once per profile and a short Taylor series per position.
 
-    eta(s) = sum_k a_k cos(Omega_k s + phi_k),   phi_k ~ U[0, 2 pi),
-
-on a uniform wavenumber grid covering the band ``[2 pi/lmax, 2 pi/lmin]`` with bins of
-width ``dOmega``, the wavenumbers at the bin centres. Each amplitude carries the exact
-variance of its bin, ``a_k^2 / 2 = (1/pi) int_bin S dOmega`` (railride's convention,
-eq. 68 of [3]_), so the profile's variance ``sum a_k^2 / 2`` equals
-:func:`railride.track.spectra.track_variance` over the band, to round-off.
-
-Grid and repetition: the components share the spacing ``dOmega``, so the profile's
-envelope repeats after ``2 pi / dOmega``. The default number of components is the
-smallest ``K`` with ``2 pi / dOmega >= length_m``, i.e.
-``K = ceil((Omega_hi - Omega_lo) * length_m / (2 pi))``: the profile does not repeat over
-the requested length. No random offsets within bins are used, which keeps the grid
-uniform and lets :meth:`TrackProfile.elevation` evaluate exactly and fast (below).
-
-Evaluation: at any float position ``s`` the sum is evaluated exactly (to round-off, no
-interpolation). For a uniform grid, with ``Q >= 2K`` a power of two and blocks of width
-``w = 2 pi / (Q dOmega)`` centred on ``b w``,
-``exp(i Omega_k s) = exp(i Omega_0 s) exp(2 pi i k b / Q) exp(i (Omega_k - Omega_0) t)``
-with ``t = s - b w``; the last factor is expanded in a Taylor series in ``t`` about the
-grid's centre wavenumber, whose argument is at most pi/4, so 18 terms reach 1e-16. The
-sums over ``k`` then become ``Q``-point FFTs done once per profile, and each position
-costs 18 complex multiply-adds (Horner), whatever ``K``. A non-uniform grid (a profile
-built by hand) falls back to the direct sum, chunked over positions.
+The construction, the choice of the number of components and the fast evaluation are in
+docs/theory.md ("Synthetic profiles"); their tests in docs/accuracy.md, section 5.
 
 References
 ----------

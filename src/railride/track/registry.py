@@ -1,8 +1,9 @@
 """The registry of track spectra: every name railride knows, and the one look-up.
 
-:func:`track_spectrum` turns a name from :data:`TRACK_NAMES` or the path of a CSV table
-into a :class:`~railride.track.spectra.TrackSpectrum`; the command line's help text and the
-report read their list of names from here.
+:func:`track_spectrum` turns a name from :data:`TRACK_NAMES` (ORE B176 of eq 62 of [1],
+the FRA classes of [2]) or the path of a CSV table into a
+:class:`~railride.track.spectra.TrackSpectrum`; the command line's help text and the report
+read their list of names from here. Conventions: docs/theory.md ("Track irregularities").
 
 References
 ----------

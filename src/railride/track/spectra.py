@@ -1,26 +1,17 @@
 """Track vertical-irregularity spectra: named models, user tables, conventions.
 
-One convention is used inside railride, that of the paper [1]_ (eqs. 62-64, 68): the
-spatial power spectral density ``S(Omega)`` of the vertical irregularity is given in
-m^2/(rad/m) over the wavenumber ``Omega >= 0`` [rad/m], and
+Implements eqs 62-64 of [1]_. One convention is used inside railride, the paper's: the
+spatial PSD ``S(Omega)`` [m² (rad m⁻¹)⁻¹] over the wavenumber ``Omega >= 0`` [rad m⁻¹]
+with variance ``(1/pi) * integral_0^inf S dOmega`` [m²]; the temporal PSD at speed ``V``
+[m s⁻¹] is ``G(omega) = S(omega / V) / V`` [m² (rad s⁻¹)⁻¹] (eq 64; eq 63 drops the 1/V,
+docs/slips.md, slip 3). Conversions between conventions and from spatial to temporal PSD
+are done in one place each, :func:`psd_to_railride` / :func:`psd_from_railride` and
+:func:`spatial_to_temporal_psd`; everything else calls them.
 
-    variance = (1/pi) * integral_0^inf S(Omega) dOmega            [m^2].
-
-This equals a two-sided density over -inf..inf with the 1/(2 pi) Fourier convention,
-which is how the ORE B176 spectrum (eq. 62) is defined. The temporal PSD seen at speed
-``V`` [m/s] is ``G(omega) = S(omega / V) / V`` [m^2/(rad/s)], with the same 1/pi in its
-variance (eq. 64 of [1]_; eq. 63 prints S(omega/V) and drops the 1/V).
-
-Conversions between conventions (per rad/m or per cycle/m, one- or two-sided) and from
-spatial to temporal PSD are done in one place each, :func:`psd_to_railride` /
-:func:`psd_from_railride` and :func:`spatial_to_temporal_psd`; everything else calls them.
-
-Available spectra (see :func:`track_spectrum`):
-
-- ``"ore-b176-high"``, ``"ore-b176-low"`` -- eq. 62 of [1]_, high / low quality track,
-  aliases ``"german-low-interference"`` / ``"german-high-interference"``;
-- ``"fra-1"`` ... ``"fra-6"`` -- FRA track classes, vertical profile, after [2]_;
-- a path to a CSV table (see :func:`railride.track.table.read_track_spectrum_csv`).
+Spectra: ORE B176 (eq 62 of [1]_; high and low quality), the FRA track classes 1-6 after
+[2]_, [3]_, and tabulated spectra read by :mod:`railride.track.table`. The names and the
+look-up by name or path are in :mod:`railride.track.registry`. Derivation and constants:
+docs/theory.md ("Track irregularities").
 
 References
 ----------
@@ -30,8 +21,8 @@ References
 .. [2] V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle Systems. Toronto,
    ON, Canada: Academic Press, 1984, ch. 5.
 .. [3] A. Hamid, K. Rasmussen, M. Baluja and T.-L. Yang, "Analytical descriptions of
-   track geometry variations," U.S. DOT, Federal Railroad Administration, Rep.
-   DOT/FRA/ORD-83/03, 1983.
+   track geometry variations," U.S. Dept. of Transportation, Federal Railroad
+   Administration, Washington, DC, USA, Rep. DOT/FRA/ORD-83/03, 1983.
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """User track spectra read from CSV tables.
 
-The table is converted once, on reading, to railride's convention (see
-:mod:`railride.track.spectra`): spatial PSD S(Ω) in m²/(rad/m) with variance (1/π)∫₀^∞ S dΩ.
+The table is converted once, on reading, to railride's convention (eqs 62-64 of the paper;
+see :mod:`railride.track.spectra` and docs/theory.md "Track irregularities"): spatial PSD
+S(Ω) [m² (rad m⁻¹)⁻¹] with variance (1/π)∫₀^∞ S dΩ.
 """
 
 from __future__ import annotations
