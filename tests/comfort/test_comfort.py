@@ -227,12 +227,13 @@ def test_window_rms_p95_limits_broad_and_narrow_band():
 
 
 def test_window_rms_p95_is_insensitive_to_node_count():
-    """Accuracy estimate of the eigenvalue discretisation (reported in the docstring)."""
+    """Accuracy estimate of the eigenvalue discretisation (reported in docs/accuracy.md)."""
     f = GRID
     psd = sdof_psd(f, 1.0, 0.15) * (2 * np.pi * f) ** 4 + sdof_psd(f, 9.0, 0.05) * 1e5
     base = comfort.window_rms_p95(f, psd, None)
     fine = comfort.window_rms_p95(f, psd, None, max_nodes=512)
-    # measured 2e-5 for this 1 Hz + 9 Hz spectrum; 1e-3 is the documented accuracy
+    # measured 2e-5 for this 1 Hz + 9 Hz spectrum; 1e-3 is the stated accuracy
+    # (docs/accuracy.md, section 2, which quotes this test)
     assert_allclose(base, fine, rtol=1e-3)
     with pytest.raises(ParameterError, match="max_nodes must be an integer >= 32"):
         comfort.window_rms_p95(f, psd, None, max_nodes=8)

@@ -7,8 +7,8 @@ synthesize_profile`, wavelengths 1-200 m) must reproduce :func:`railride.pipelin
 (eqs 65-68 of Dumitriu 2015, integrated over the SAME band, V/200 m .. V/1 m in Hz): the RMS
 acceleration (eq 68) and the Wb-weighted RMS (eqs 70-71) at the carbody centre and above
 both bogies, and the EN 12299 a_ZP95 estimate (Karhunen-Loeve, railride.comfort.measures)
-against the 95th percentile of the 5 s RMS values of the record (railride.timedomain.evaluate). fs = 200 Hz
-resolves the band (V/λmin = 69 Hz < 100 Hz at 250 km/h).
+against the 95th percentile of the 5 s RMS values of the record
+(railride.timedomain.evaluate). fs = 200 Hz resolves the band (V/λmin = 69 Hz < 100 Hz at 250 km/h).
 
 Statistical error, derived
 --------------------------
@@ -50,14 +50,14 @@ at most 1 + 2Σ_{L≥1}|ρ_L| (indicator correlations do not exceed |ρ_L|); we 
 Tolerance: 4 standard errors (two-sided miss probability 6e-5 per quantity) plus the
 deterministic errors, each computed, not guessed:
   * simulate's input interpolation, amplitude error (2πf/fs)⁴/720 per component
-    (railride.timedomain.simulate notes), power-averaged over the B_k;
+    (docs/accuracy.md, section 3), power-averaged over the B_k;
   * ride_comfort's integration rtol (1e-4) and the midpoint-bin discretisation of the
     profile (Σ B_k/2 vs the integral,
     computed);
   * for weighted values, the time-domain weighting's deviation from the analog one,
     |H_eff|²/|W|² − 1 power-averaged over the B_k (railride.timedomain.evaluate's end-to-end
     response);
-  * for a_P95: the KL estimate's accuracy (1e-3, railride.comfort.measures notes) and one window
+  * for a_P95: the KL estimate's accuracy (1e-3, docs/accuracy.md section 2) and one window
     (the weighting filter's start-up, 1/N in probability).
 The whole-record weighted RMS skips the first 5 s (filter start-up) and uses T − 5 s.
 

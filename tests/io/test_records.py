@@ -2,7 +2,8 @@
 
 Independent references: sinusoids of known amplitude, whose weighted RMS must be
 A/√2·|W_analog(f)| (the analog weighting of railride.comfort.weighting, itself tested against the
-standards' tables) within the error documented in railride.timedomain.evaluate; hand-written files
+standards' tables) within the error bounds below (reported in docs/accuracy.md, section 4);
+hand-written files
 with one defect each, whose error messages must name file, line, column and value.
 """
 
@@ -34,8 +35,9 @@ def sine_file(tmp_path, fs: float, duration: float, amp: float = 0.3, f0: float 
 
 
 # ----------------------------------------------------------------------------- accuracy
-# Documented end-to-end errors (railride.timedomain.evaluate module table) [dB], max over the band;
-# + 0.005 dB for the table's printed precision.
+# End-to-end error bounds [dB], max over 0.5 Hz .. min(80 Hz, 0.4 fs), as measured with this
+# test when the oversampled weighting was introduced; this test is their specification and
+# docs/accuracy.md (section 4) reports them. + 0.005 dB for their printed precision.
 DOCUMENTED_DB = {("wb", 100): 0.085, ("wb", 200): 0.096, ("wb", 500): 0.106,
                  ("wd", 100): 0.102, ("wd", 200): 0.104, ("wd", 500): 0.114,
                  ("wk", 100): 0.091, ("wk", 200): 0.098, ("wk", 500): 0.109}
@@ -78,7 +80,7 @@ def test_sine_file_through_evaluate_file(tmp_path):
     rep = measured.evaluate_file(path, columns={"az": "acc_z"})
     assert_allclose(rep.record.fs_hz, fs, rtol=1e-9)
     wb = abs(wt.weighting_response("wb", [f0])[0])
-    # 0.064 dB documented over 0.5-20 Hz at 200 Hz -> rtol 0.75 %
+    # 0.064 dB measured over 0.5-20 Hz at 200 Hz (docs/accuracy.md, section 4) -> rtol 0.75 %
     assert_allclose(rep.result.a_zp95_m_s2, amp / np.sqrt(2) * wb, rtol=7.5e-3)
     assert_allclose(rep.result.n_mvz, 6 * rep.result.a_zp95_m_s2, rtol=1e-15)
     d = rep.as_dict()

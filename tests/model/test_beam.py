@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.optimize import brentq
 
 from railride.errors import ParameterError
 from railride.model import beam
@@ -11,11 +12,27 @@ L = 26.4
 MASS = 34000.0
 
 
+def free_free_root(n):
+    """βₙL from a second formulation of eq 3, computed here (not copied from the docs).
+
+    cos z·cosh z = 1 factorises into tan(z/2) + tanh(z/2) = 0 (symmetric modes, n even)
+    and tan(z/2) − tanh(z/2) = 0 (antisymmetric modes, n odd); neither is the form that
+    railride.model.beam solves.
+    """
+    sign = 1.0 if n % 2 == 0 else -1.0
+    centre = (n - 0.5) * np.pi
+    return brentq(lambda z: np.tan(z / 2) + sign * np.tanh(z / 2), centre - 0.5, centre + 0.5,
+                  xtol=1e-15, rtol=4 * np.finfo(float).eps)
+
+
 def test_eigenvalues_solve_frequency_equation():
     # Published to 9 digits (Blevins, Formulas for natural frequency and mode shape,
     # Table 8-1): 4.730040745, 7.853204624.
     assert_allclose(beam.eigenvalue(2), 4.730040745, rtol=1e-9)
     assert_allclose(beam.eigenvalue(3), 7.853204624, rtol=1e-9)
+    # and to round-off against the second formulation computed here
+    for n in (2, 3, 4, 5):
+        assert_allclose(beam.eigenvalue(n), free_free_root(n), rtol=1e-13)
     for n in (2, 3, 4):
         z = beam.eigenvalue(n)
         assert abs(np.cos(z) * np.cosh(z) - 1) < 1e-12 * np.cosh(z)
@@ -62,9 +79,9 @@ def test_bending_frequency_round_trip_and_damping_ratio():
         c = beam.modal_damping(n, ei, mu, L)
         omega = 2 * np.pi * beam.natural_frequency(n, ei, MASS, L)
         assert_allclose(c / (2 * beam.modal_mass(n, MASS, L) * omega), ratio, rtol=1e-12)
-    # The antisymmetric mode sits at (7.8532/4.7300)^2 = 2.7566 times the first.
-    assert_allclose(beam.natural_frequency(3, ei, MASS, L), 10.0 * (7.853204624 / 4.730040745)
-                    ** 2, rtol=1e-9)
+    # The antisymmetric mode sits at (β3L/β2L)^2 = 2.7566 times the first.
+    assert_allclose(beam.natural_frequency(3, ei, MASS, L),
+                    10.0 * (free_free_root(3) / free_free_root(2)) ** 2, rtol=1e-9)
 
 
 def test_bad_mode_index():

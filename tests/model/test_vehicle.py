@@ -6,6 +6,7 @@ import tomllib
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.optimize import brentq
 
 from railride.errors import ParameterError, VehicleFileError
 from railride.model import beam
@@ -47,9 +48,12 @@ def test_either_or_forms_give_the_same_vehicle():
     b = Vehicle.from_mapping(data)
     assert_allclose(b.carbody.first_bending_frequency, 10.0, rtol=1e-12)
     assert_allclose(b.carbody.first_bending_damping_ratio, 0.02, rtol=1e-12)
-    # EI from f2 = 10 Hz by hand: EI = ρ ω² L⁴ / (β2 L)⁴
+    # EI from f2 = 10 Hz by hand: EI = ρ ω² L⁴ / (β2 L)⁴, with β2L the first root of
+    # cos z cosh z = 1 computed here from its symmetric factor tan(z/2) + tanh(z/2) = 0
     rho = 34000 / 26.4
-    ei = rho * (2 * np.pi * 10) ** 2 * 26.4**4 / 4.730040745**4
+    beta2_l = brentq(lambda z: np.tan(z / 2) + np.tanh(z / 2), 1.5 * np.pi - 0.5,
+                     1.5 * np.pi + 0.5, xtol=1e-15)
+    ei = rho * (2 * np.pi * 10) ** 2 * 26.4**4 / beta2_l**4
     assert_allclose(a.carbody.bending_stiffness, ei, rtol=1e-9)
 
 

@@ -5,6 +5,7 @@ import warnings
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy import stats
 from scipy.integrate import simpson
 
 from railride.comfort import measures as comfort
@@ -69,12 +70,13 @@ def test_measures_relate_as_their_definitions(coach):
     r = ride_comfort(coach, np.array([100.0, 200.0]) / 3.6, x_m=[5.0])
     assert r.point_names == ("centre", "bogie1", "bogie2", "x5")
     assert_allclose(r.x_m[:3], [13.2, 22.7, 3.7], rtol=1e-12)
-    # eq 72: 6·Φ⁻¹(0.95)·a_w with Φ⁻¹(0.95) = 1.6448536269514722 (√2·erfinv(0.9))
-    assert_allclose(r.n_mv, 6 * 1.6448536269514722 * r.a_w_rms_m_s2, rtol=1e-12)
+    # eq 72: 6·Φ⁻¹(0.95)·a_w, the Gaussian quantile computed here (scipy.stats)
+    gaussian_95 = stats.norm.ppf(0.95)
+    assert_allclose(r.n_mv, 6 * gaussian_95 * r.a_w_rms_m_s2, rtol=1e-12)
     assert_allclose(r.n_mv_en12299, 6 * r.a_zp95_m_s2, rtol=1e-12)
     # EN 12299 a_P95 of a Gaussian process lies between σ and the Gaussian 1.645σ
     assert np.all(r.a_zp95_m_s2 > r.a_w_rms_m_s2)
-    assert np.all(r.a_zp95_m_s2 < 1.6448536269514722 * r.a_w_rms_m_s2)
+    assert np.all(r.a_zp95_m_s2 < gaussian_95 * r.a_w_rms_m_s2)
     # Sperling's spectral form: Wz = (2·ms_B·1e4)^0.15 (cm/s²), here checked by the
     # library's own PSD route on a fine grid
     f = np.linspace(0, 20, 8193)

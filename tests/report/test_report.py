@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from independent.test_full_model import full_model_matrices
 from railride.cli import main
 from railride.cli.reporting import parse_speeds
 from railride.errors import ParameterError
@@ -168,9 +169,18 @@ def test_long_wave_limits_follow_the_track_with_reduced_pitch():
     # |Hc| → 1 (DESIGN.md slip 1); at 1e-3 Hz the quasi-static error is O(f²) ~ 1e-6
     for key in ("abs_h_centre", "abs_h_bogie1", "abs_h_bogie2"):
         assert_allclose(limits[key], 1.0, rtol=1e-4)
-    # the longitudinal links act as a pitch spring: 0.71 of the slope for the preset
-    # (the brief's figure, printed to two digits: rtol 0.01)
-    assert_allclose(limits["pitch_per_slope"], 0.71, rtol=0.01)
+    # the longitudinal links act as a pitch spring: the car pitches less than the slope.
+    # Reference computed here, not copied from the docs: the static equilibrium of the
+    # 8-DOF system assembled spring by spring (tests/independent/test_full_model.py, no
+    # ± split) under the axle inputs ηj = dj of a unit slope; same O(f²) ~ 1e-6
+    # quasi-static error as above -> rtol 1e-4
+    coach = preset()
+    _, _, stiffness, input_stiffness, _, _ = full_model_matrices(coach)
+    ac, ab = coach.carbody.bogie_semi_spacing, coach.bogie.semi_wheelbase
+    axle_positions = np.array([ac + ab, ac - ab, -ac + ab, -ac - ab])
+    static = np.linalg.solve(stiffness, -input_stiffness @ axle_positions)
+    assert_allclose(limits["pitch_per_slope"], static[1], rtol=1e-4)
+    assert abs(static[1] - 1.0) > 0.1   # visibly not the full slope
     # without the links' lever arms (hc = hb = 0) the car pitches with the slope
     free = preset().replace(secondary__link_height_carbody=0.0,
                             secondary__link_height_bogie=0.0)

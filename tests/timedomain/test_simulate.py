@@ -75,7 +75,7 @@ class RandomProfile(HarmonicProfile):
 
 
 def hermite_error(frequency_hz, fs_hz):
-    """Predicted relative error of the response to a harmonic input (module docstring)."""
+    """Predicted relative error of a harmonic input's response (docs/accuracy.md, section 3)."""
     return (2 * np.pi * frequency_hz / fs_hz) ** 4 / 720
 
 
@@ -130,7 +130,7 @@ def test_discretisation_is_fourth_order(model):
         errors.append(np.max(np.abs(disp - disp_ref) / np.abs(disp_ref)))
     order = math.log2(errors[0] / errors[1])
     assert_allclose(order, 4.0, atol=0.1)  # leading-order term dominates at fh <= 0.1
-    # the documented error model, to 10 % (higher-order terms are ~(2 pi f h)^2/12 of it)
+    # the error model, to 10 % (higher-order terms are ~(2 pi f h)^2/12 of it)
     assert_allclose(errors[1], hermite_error(10.0, 200.0), rtol=0.1)
 
 
