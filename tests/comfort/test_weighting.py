@@ -147,7 +147,9 @@ def test_vectorised_shape():
     assert weighting_response("wk", f).shape == (3, 4)
 
 
-# Documented errors (digital_weighting docstring table): magnitude [dB], phase [deg].
+# Error bounds, magnitude [dB] and phase [deg], as measured when the design was made: this
+# test is their specification; the digital_weighting docstring and docs/accuracy.md
+# (section 4) report them.
 DOCUMENTED = {
     200: {"wb": (4.9, 27), "wb_iso2631": (4.6, 25), "wd": (5.3, 20), "wk": (5.1, 25),
           "wa": (1.3, 17), "sperling_vertical": (0.37, 1.2)},
