@@ -1,8 +1,20 @@
 """Writing results to files safely: never over a user's file, never half-written.
 
-Every writer in railride goes through :func:`safe_output`: it refuses an existing path
-unless ``overwrite`` is given, writes to a temporary file in the same folder and moves it
-into place only once the content is complete.
+Every writer in railride goes through :func:`safe_output`. It
+
+* refuses a path that exists (a dangling symbolic link counts) unless ``overwrite`` is
+  given, and refuses always a path that is not a regular file (a folder, a named pipe, a
+  device such as ``/dev/null``, a socket, or a link to one);
+* writes to a hidden temporary ``.NAME.*.part`` file in the same folder and moves it into
+  place only once the content is complete;
+* removes that temporary file when the block fails, is interrupted (Ctrl-C) or the process
+  receives SIGTERM (while a file is being written, SIGTERM raises ``SystemExit(143)`` in
+  the main thread so that the clean-up runs; an application's own SIGTERM handler is left
+  alone);
+* names the user's path, never the temporary one, in its errors.
+
+:func:`write_csv` and :func:`write_table` write equal-length columns with a one-line
+header, numbers as ``%.12g``.
 """
 
 from __future__ import annotations
@@ -10,69 +22,246 @@ from __future__ import annotations
 import contextlib
 import csv
 import os
+import signal
+import stat
 import tempfile
+import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import IO
+from types import FrameType
+from typing import IO, Any
 
 import numpy as np
 
 from railride.errors import ParameterError
 
+__all__ = ["CSV_NUMBER_FORMAT", "safe_output", "write_csv", "write_table"]
+
+CSV_NUMBER_FORMAT = "%.12g"
+"""printf format of every number railride writes to a CSV file (12 significant digits)."""
+
+_ROWS_PER_BLOCK = 4096
+"""Rows formatted by one string operation in :func:`write_table`."""
+
+_SIGTERM_EXIT_STATUS = 128 + signal.SIGTERM
+"""Exit status of a process ended by SIGTERM, as the shells report it."""
+
+_KINDS = ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+_sigterm_lock = threading.Lock()
+_sigterm_users = 0
+
+
+def _raise_system_exit(signum: int, frame: FrameType | None) -> None:
+    """SIGTERM handler while a part file is open: unwind, so that it is removed."""
+    raise SystemExit(_SIGTERM_EXIT_STATUS)
+
 
 @contextlib.contextmanager
-def safe_output(path: str | Path, *, overwrite: bool = False, mode: str = "w") -> Iterator[IO]:
+def _sigterm_unwinds() -> Iterator[None]:
+    """While the block runs, SIGTERM raises SystemExit(143) instead of killing at once.
+
+    Only in the main thread (where Python delivers signals), and only if SIGTERM has its
+    default disposition (an application that handles SIGTERM itself is left alone).
+    Nested blocks share one installation.
+    """
+    global _sigterm_users
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    installed = False
+    with _sigterm_lock:
+        if _sigterm_users > 0 or signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+            if _sigterm_users == 0:
+                signal.signal(signal.SIGTERM, _raise_system_exit)
+            _sigterm_users += 1
+            installed = True
+    try:
+        yield
+    finally:
+        if installed:
+            with _sigterm_lock:
+                _sigterm_users -= 1
+                if _sigterm_users == 0:
+                    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@contextlib.contextmanager
+def _sigterm_deferred() -> Iterator[None]:
+    """Hold SIGTERM back during the block (where a temporary file is created)."""
+    block = getattr(signal, "pthread_sigmask", None)
+    if block is None or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = block(signal.SIG_BLOCK, {signal.SIGTERM})
+    try:
+        yield
+    finally:
+        block(signal.SIG_SETMASK, previous)
+
+
+def _kind(mode: int) -> str | None:
+    """What a non-regular, non-folder file is, or None for a regular file."""
+    return next((name for test, name in _KINDS if test(mode)), None)
+
+
+def _check_destination(path: Path, overwrite: bool) -> None:
+    """Refuse a folder, a special file, and an existing path without ``overwrite``."""
+    try:
+        link = os.lstat(path)  # does not follow links: a dangling link exists
+    except FileNotFoundError:
+        return
+    except NotADirectoryError:
+        raise ParameterError(
+            f"output {str(path)!r}: a parent of it is a file, not a folder; expected a path "
+            "in an existing folder"
+        ) from None
+    try:
+        target: os.stat_result | None = os.stat(path)
+    except OSError:  # a dangling (or looping) symbolic link
+        target = None
+    if target is not None and stat.S_ISDIR(target.st_mode):
+        raise ParameterError(f"output {str(path)!r} is a folder; expected a file name")
+    kind = None if target is None else _kind(target.st_mode)
+    if kind is not None:
+        via = " (through a symbolic link)" if stat.S_ISLNK(link.st_mode) else ""
+        raise ParameterError(
+            f"output {str(path)!r} is {kind}{via}, not a regular file; refusing to replace "
+            "it (even with --force): expected a regular file name"
+        )
+    if not overwrite:
+        what = (" as a symbolic link to a missing file" if target is None
+                else " as a symbolic link" if stat.S_ISLNK(link.st_mode) else "")
+        raise ParameterError(
+            f"output {str(path)!r} exists already{what}; refusing to overwrite it "
+            "(use --force)"
+        )
+
+
+def _renamed(exc: OSError, path: Path) -> OSError:
+    """The same error, naming the user's path instead of the temporary file."""
+    return type(exc)(exc.errno, exc.strerror or str(exc), str(path))
+
+
+@contextlib.contextmanager
+def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
+                mode: str = "w") -> Iterator[IO[Any]]:
     """Open a temporary file that replaces ``path`` atomically when the block succeeds.
 
     Parameters
     ----------
-    path : str or Path
-        Destination.
+    path : str or path-like
+        Destination. A symbolic link to a regular file (given ``overwrite``) is replaced
+        by the new file; the file it pointed to is left as it was.
     overwrite : bool
-        Allow replacing an existing file (``--force`` on the command line).
+        Allow replacing an existing regular file or symbolic link (``--force`` on the
+        command line).
     mode : {"w", "wb"}
-        Text or binary.
+        Text (UTF-8, newline line ends, no translation) or binary.
+
+    Yields
+    ------
+    file object
+        The open temporary file.
 
     Raises
     ------
     ParameterError
-        If ``path`` exists and ``overwrite`` is false, is a folder, or its folder is missing.
+        If ``path`` exists (a dangling symbolic link included) and ``overwrite`` is false;
+        if it is a folder, a named pipe, a device, a socket or a link to one (whatever
+        ``overwrite``); or if its folder is missing.
+    OSError
+        If the file cannot be created, written or moved into place; the message names
+        ``path``.
     """
     path = Path(path)
-    if path.is_dir():
-        raise ParameterError(f"output {str(path)!r} is a folder; expected a file name")
-    if path.exists() and not overwrite:
-        raise ParameterError(
-            f"output {str(path)!r} exists already; refusing to overwrite it (use --force)"
-        )
+    _check_destination(path, overwrite)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ParameterError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-    try:
-        with os.fdopen(fd, mode, **({"newline": "", "encoding": "utf-8"}
-                                    if "b" not in mode else {})) as handle:
-            yield handle
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file ordinary rights
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    options = {"newline": "", "encoding": "utf-8"} if "b" not in mode else {}
+    with _sigterm_unwinds():
+        tmp: str | None = None
+        body_done = False
+        try:
+            with _sigterm_deferred():
+                fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part",
+                                           dir=folder)
+            with os.fdopen(fd, mode, **options) as handle:
+                yield handle
+                body_done = True  # errors from here on are ours (flush, chmod, replace)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give ordinary rights
+            os.replace(tmp, path)
+            tmp = None
+        except BaseException as exc:
+            if tmp is not None:
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(tmp)
+            if isinstance(exc, OSError) and (
+                    body_done or tmp is None or tmp in (exc.filename, exc.filename2)):
+                raise _renamed(exc, path) from None
+            raise
 
 
-def write_csv(path: str | Path, header: Sequence[str], columns: Sequence[np.ndarray], *,
-              overwrite: bool = False) -> None:
-    """Write equal-length columns to a CSV file with a one-line header.
-
-    Numbers are written with 12 significant digits (``%.12g``).
-    """
+def _as_data(header: Sequence[str], columns: Sequence[np.ndarray]) -> np.ndarray:
     n = {len(c) for c in columns}
     if len(n) != 1 or len(header) != len(columns):
         raise ParameterError("write_csv: columns must have equal lengths and match the header")
-    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    return np.column_stack([np.asarray(c, dtype=float) for c in columns])
+
+
+def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.ndarray]) -> None:
+    """Write equal-length columns as CSV text to an open stream (e.g. ``sys.stdout``).
+
+    The same text as :func:`numpy.savetxt` with ``fmt="%.12g"`` after a header line, in
+    blocks of rows formatted by one string operation each (about 1.5 times faster).
+
+    Parameters
+    ----------
+    handle : text stream
+        Where to write.
+    header : sequence of str
+        Column names, written as one CSV line.
+    columns : sequence of array_like
+        One 1-D array per name, of equal lengths.
+
+    Raises
+    ------
+    ParameterError
+        If the columns do not match the header or differ in length.
+    """
+    _write_rows(handle, header, _as_data(header, columns))
+
+
+def _write_rows(handle: IO[str], header: Sequence[str], data: np.ndarray) -> None:
+    csv.writer(handle, lineterminator="\n").writerow(header)
+    line = ",".join([CSV_NUMBER_FORMAT] * data.shape[1]) + "\n"
+    for start in range(0, data.shape[0], _ROWS_PER_BLOCK):
+        block = data[start:start + _ROWS_PER_BLOCK]
+        handle.write((line * block.shape[0]) % tuple(block.ravel().tolist()))
+
+
+def write_csv(path: str | os.PathLike[str], header: Sequence[str],
+              columns: Sequence[np.ndarray], *, overwrite: bool = False) -> None:
+    """Write equal-length columns to a CSV file with a one-line header.
+
+    Numbers are written with 12 significant digits (``%.12g``); the file is written
+    through :func:`safe_output`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Destination (must not exist unless ``overwrite``).
+    header : sequence of str
+        Column names.
+    columns : sequence of array_like
+        One 1-D array per name, of equal lengths.
+    overwrite : bool, optional
+        Allow replacing an existing regular file.
+    """
+    data = _as_data(header, columns)  # checked before the file is created
     with safe_output(path, overwrite=overwrite) as handle:
-        csv.writer(handle, lineterminator="\n").writerow(header)
-        np.savetxt(handle, data, fmt="%.12g", delimiter=",")
+        _write_rows(handle, header, data)
