@@ -7,8 +7,8 @@ synthesize_profile`, wavelengths 1-200 m) must reproduce :func:`railride.pipelin
 (eqs 65-68 of Dumitriu 2015, integrated over the SAME band, V/200 m .. V/1 m in Hz): the RMS
 acceleration (eq 68) and the Wb-weighted RMS (eqs 70-71) at the carbody centre and above
 both bogies, and the EN 12299 a_ZP95 estimate (Karhunen-Loeve, railride.comfort.measures)
-against the 95th percentile of the 5 s RMS values of the record (railride.timedomain.evaluate). fs = 200 Hz
-resolves the band (V/λmin = 69 Hz < 100 Hz at 250 km/h).
+against the 95th percentile of the 5 s RMS values of the record (railride.timedomain.evaluate).
+fs = 200 Hz resolves the band (V/λmin = 69 Hz < 100 Hz at 250 km/h).
 
 Statistical error, derived
 --------------------------

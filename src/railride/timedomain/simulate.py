@@ -1,6 +1,7 @@
 """Time-domain simulation of the vehicle running at constant speed over a track profile.
 
-The two independent 4-DOF systems of eqs 21–22 of Dumitriu [1],
+The independent symmetric and antisymmetric systems of eqs 21–22 of Dumitriu [1] (4-DOF
+each in [1]; the sizes are read from the matrices),
 
     M± p̈± + C± ṗ± + K± p± = P η̇± + R η±,
 
@@ -11,34 +12,20 @@ s0 + V·t + d_j with d = (ac+ab, ac−ab, −ac+ab, −ac−ab) (eq 23; no delay
 sample), combined into η± by eqs 17–18 *with the factor 1/4* of eqs 30–31 (DESIGN.md,
 slip 1).
 
-State space
+Integration
 -----------
-The rate input η̇ is removed from the state equation by the state x = [p, ṗ − M⁻¹P η]:
+Each system is integrated by :mod:`railride.timedomain.integrator` (exact modal
+integration of a cubic-Hermite input; state x = [p, ṗ − M⁻¹P η] so that η̇ enters only
+through the interpolant), and the carbody acceleration comes from the equations of motion
+at each sample, never from differentiating the displacement. The sizes (coordinates per
+system, inputs) are read from the model's matrices, and which coordinates move the
+carbody, and how, from their names (:func:`carbody_participation`).
 
-    ẋ = A x + B η,   A = [[0, I], [−M⁻¹K, −M⁻¹C]],   B = [[M⁻¹P], [M⁻¹(R − C M⁻¹P)]],
-
-so that the only input is η(t), a smooth function whose time derivative η̇ is known at
-every sample. The carbody acceleration comes from the equations of motion at each sample,
-p̈ = M⁻¹(−K p − C ṗ + P η̇ + R η), never from differentiating the displacement.
-
-Discretisation
---------------
-A is diagonalised (A = V Λ V⁻¹; the condition number of V is checked) and each modal
-coordinate is integrated *exactly* for an input that is the piecewise-cubic Hermite
-interpolant of the samples of η and η̇ (value and slope matched at every sample): an
-exponential integrator [2]. The per-step weights are the φ-functions φ₁…φ₄ of λh,
-computed by the exponential of an augmented 5×5 matrix (no cancellation at small λh).
-The first-order complex recursions run in :func:`scipy.signal.lfilter`, one call per
-modal coordinate per chunk, no Python loop per time step; of each complex-conjugate pair
-only one coordinate is integrated (the other is its conjugate for real input).
-
-The only approximation is the input interpolation, of order h⁴. For an input component
-at frequency f the relative error of the response is (2πf/fs)⁴/720 to leading order (the
-h⁵η⁗/720 term of the corrected trapezoidal rule). Measured on the preset coach against
-the frequency-domain response (tests/test_simulate.py) at fs = 200 Hz: 1.35e-5 at 10 Hz,
-1.75e-6 at 6 Hz, below 1e-8 at 1 Hz, and 16 times less per halving of the step. A
-first-order hold of η and η̇ (``scipy.signal.cont2discrete(..., method="foh")``) would be
-second order, with an error ≈ (πf/fs)²/3 = 8e-3 at 10 Hz and fs = 200 Hz.
+The only approximation is the input interpolation, of order h⁴: an input component at
+frequency f has a relative response error (2πf/fs)⁴/720 to leading order. Measured on
+the preset coach against the frequency-domain response (tests/timedomain/test_simulate.py)
+at fs = 200 Hz: 1.35e-5 at 10 Hz, 1.75e-6 at 6 Hz, below 1e-8 at 1 Hz, and 16 times less
+per halving of the step.
 
 Sampling and band
 -----------------
@@ -65,22 +52,18 @@ References
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
    vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
    8(4) (2015) 24-31.
-.. [2] M. Hochbruck and A. Ostermann, "Exponential integrators", Acta Numerica 19
-   (2010) 209-286.
 """
 
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.linalg import expm
-from scipy.signal import lfilter
 from tqdm import tqdm
 
 from railride.errors import AccuracyWarning, ParameterError, describe
@@ -90,8 +73,25 @@ from railride.frequency.geometric_filter import (
     axle_positions,
     check_speed,
 )
+from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
+from railride.timedomain import integrator
+from railride.timedomain.integrator import ModalRecursion, discretise
+from railride.timedomain.result import SimulationResult
+
+__all__ = [
+    "CHUNK_SAMPLES",
+    "MAX_DEFAULT_RUN_IN_S",
+    "RUN_IN_DECAY",
+    "SimulationResult",
+    "TrackProfileLike",
+    "carbody_participation",
+    "default_run_in",
+    "simulate",
+    "simulate_axle_inputs",
+    "slowest_decay_time",
+]
 
 RUN_IN_DECAY = 1e-8
 """Factor by which the slowest mode's start-up transient decays over the default run-in [-]."""
@@ -101,9 +101,6 @@ MAX_DEFAULT_RUN_IN_S = 600.0
 
 CHUNK_SAMPLES = 32768
 """Samples per chunk: bounds the memory of the track evaluation and the state history."""
-
-EIGENVECTOR_CONDITION_LIMIT = 1e8
-"""Above this condition number of the eigenvector matrix, diagonalisation is distrusted [-]."""
 
 
 @runtime_checkable
@@ -117,231 +114,6 @@ class TrackProfileLike(Protocol):
     def slope(self, position_m: ArrayLike) -> np.ndarray:
         """Slope dη/ds at positions ``position_m`` [-]."""
         ...
-
-
-@dataclass(frozen=True)
-class SimulationResult:
-    """Carbody response sampled in time.
-
-    Attributes
-    ----------
-    time_s : numpy.ndarray
-        Sample times, shape (nt,); t = 0 when the carbody centre is at the start
-        position [s].
-    speed_m_s : float
-        Vehicle speed V [m/s].
-    axle_irregularity_m : numpy.ndarray
-        Irregularity η_j(t) under axles 1..4 (axle 1 leading), shape (4, nt) [m].
-    x_m : numpy.ndarray
-        Abscissae of the outputs from the rear end, shape (npts,); the first three are the
-        centre L/2, above bogie 1 (leading) L/2 + ac and above bogie 2 L/2 − ac, then the
-        requested ones [m].
-    displacement_m : numpy.ndarray
-        Carbody vertical displacement w(x, t) (eq 46 with the (x − L/2) pitch term),
-        shape (npts, nt) [m].
-    acceleration_m_s2 : numpy.ndarray
-        Carbody vertical acceleration ∂²w/∂t², shape (npts, nt) [m s⁻²].
-    run_in_s : float
-        Run-in simulated before t = 0 and discarded [s].
-    """
-
-    time_s: np.ndarray
-    speed_m_s: float
-    axle_irregularity_m: np.ndarray
-    x_m: np.ndarray
-    displacement_m: np.ndarray
-    acceleration_m_s2: np.ndarray
-    run_in_s: float = 0.0
-
-    @property
-    def centre_displacement(self) -> np.ndarray:
-        """Displacement at the carbody centre, shape (nt,) [m]."""
-        return self.displacement_m[0]
-
-    @property
-    def centre_acceleration(self) -> np.ndarray:
-        """Acceleration at the carbody centre, shape (nt,) [m s⁻²]."""
-        return self.acceleration_m_s2[0]
-
-    @property
-    def bogie1_acceleration(self) -> np.ndarray:
-        """Acceleration above the leading bogie 1, x = L/2 + ac, shape (nt,) [m s⁻²]."""
-        return self.acceleration_m_s2[1]
-
-    @property
-    def bogie2_acceleration(self) -> np.ndarray:
-        """Acceleration above the trailing bogie 2, x = L/2 − ac, shape (nt,) [m s⁻²]."""
-        return self.acceleration_m_s2[2]
-
-
-@dataclass(frozen=True)
-class DiscreteSubsystem:
-    """Exact modal discretisation of one 4-DOF system for Hermite-interpolated input.
-
-    With modal coordinates ζ = V⁻¹x and g = G η (G = V⁻¹B), one step of length h reads
-    ζ[k+1] = e^{λh} ζ[k] + h(c₀₀ g[k] + c₀₁ g[k+1]) + h²(c₁₀ ġ[k] + c₁₁ ġ[k+1]), the exact
-    solution of ζ̇ = λζ + g(t) for g the cubic Hermite interpolant of the samples.
-
-    Attributes
-    ----------
-    symmetry : {"symmetric", "antisymmetric"}
-        Which system of eqs 21–22.
-    step_s : float
-        Time step h [s].
-    eigenvalues : numpy.ndarray
-        λ, eigenvalues of A with Im λ ≥ 0 (one of each conjugate pair), shape (nm,)
-        [s⁻¹] (complex); nm = 4 unless some modes are overdamped.
-    transition : numpy.ndarray
-        e^{λh}, shape (nm,) [-].
-    value_weights : numpy.ndarray
-        (h c₀₀, h c₀₁), shape (2, nm) [s].
-    rate_weights : numpy.ndarray
-        (h² c₁₀, h² c₁₁), shape (2, nm) [s²].
-    input_modal : numpy.ndarray
-        Rows of G = V⁻¹B for the kept modes, shape (nm, 2) [s⁻¹ per unit η±].
-    static_modal : numpy.ndarray
-        Rows of V⁻¹ x_static: modal state of the static equilibrium per unit η±,
-        shape (nm, 2).
-    output_modal : numpy.ndarray
-        Rows (p₀, p₁, p̈₀, p̈₁) = Re(W ζ) + D η + E η̇ with W = C_out V, the columns of
-        complex pairs doubled (their conjugates are not integrated), shape (4, nm).
-    output_feedthrough : numpy.ndarray
-        D, shape (4, 2).
-    output_rate_feedthrough : numpy.ndarray
-        E, shape (4, 2).
-    eigenvector_condition : float
-        Condition number of V [-].
-    """
-
-    symmetry: str
-    step_s: float
-    eigenvalues: np.ndarray
-    transition: np.ndarray
-    value_weights: np.ndarray
-    rate_weights: np.ndarray
-    input_modal: np.ndarray
-    static_modal: np.ndarray
-    output_modal: np.ndarray
-    output_feedthrough: np.ndarray
-    output_rate_feedthrough: np.ndarray
-    eigenvector_condition: float
-
-
-def state_space(system: Subsystem) -> tuple[np.ndarray, np.ndarray]:
-    """State matrices A (8×8) and B (8×2) of eqs 21–22 with x = [p, ṗ − M⁻¹P η±].
-
-    Parameters
-    ----------
-    system : Subsystem
-        One of the two 4-DOF systems (mass, damping, stiffness, P, R).
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        A (8×8) and B (8×2) such that ẋ = A x + B η± [blocks in s⁻¹ and s⁻², per unit of
-        the coordinates of eqs 15–16].
-    """
-    m_inv = np.linalg.inv(system.mass)
-    mc, mp = m_inv @ system.damping, m_inv @ system.input_damping
-    # the change of state x2 = ṗ − M⁻¹Pη leaves A as for the free system
-    b = np.vstack([mp, m_inv @ system.input_stiffness - mc @ mp])
-    return system.state_matrix(), b
-
-
-def _phi_functions(mu: np.ndarray) -> np.ndarray:
-    """φ₁…φ₄(μ) = ∫₀¹ e^{μ(1−s)} s^{j−1}/(j−1)! ds, shape (len(mu), 4), via expm (ref [2])."""
-    n = mu.size
-    aug = np.zeros((n, 5, 5), dtype=complex)
-    aug[:, 0, 0] = mu
-    aug[:, 0, 1] = 1.0
-    aug[:, 1, 2] = aug[:, 2, 3] = aug[:, 3, 4] = 1.0
-    return expm(aug)[:, 0, 1:]
-
-
-def discretise(system: Subsystem, fs_hz: float) -> DiscreteSubsystem:
-    """Discretise one system exactly for piecewise-cubic Hermite input at rate ``fs_hz``.
-
-    Parameters
-    ----------
-    system : Subsystem
-        One of the two 4-DOF systems of eqs 21–22 of [1].
-    fs_hz : float
-        Sampling rate [Hz].
-
-    Returns
-    -------
-    DiscreteSubsystem
-        Modal recursion weights and output matrices.
-
-    Warns
-    -----
-    AccuracyWarning
-        If the eigenvector matrix is nearly singular (near-defective system).
-    """
-    h = 1.0 / fs_hz
-    a, b = state_space(system)
-    lam, vec = np.linalg.eig(a)
-    cond = float(np.linalg.cond(vec))
-    if not math.isfinite(cond) or cond > EIGENVECTOR_CONDITION_LIMIT:
-        warnings.warn(
-            f"{system.symmetry} system: eigenvector matrix condition number {cond:.3g} > "
-            f"{EIGENVECTOR_CONDITION_LIMIT:.0e}; the modal integration may be inaccurate",
-            AccuracyWarning, stacklevel=3)
-    # A is real: its eigenpairs come in conjugate pairs (LAPACK returns them exactly
-    # conjugate), whose modal coordinates are conjugate for real input. Integrate one of
-    # each pair and double its contribution to the (real) outputs.
-    keep = lam.imag >= 0
-    weight = np.where(lam.imag > 0, 2.0, 1.0)[keep]
-    mp = np.linalg.solve(system.mass, system.input_damping)
-    # Static equilibrium: K p = R η, ṗ = 0, i.e. x = [K⁻¹R, −M⁻¹P] η.
-    x_static = np.vstack([np.linalg.solve(system.stiffness, system.input_stiffness), -mp])
-    input_modal = np.linalg.solve(vec, b)[keep]
-    static_modal = np.linalg.solve(vec, x_static)[keep]
-    lam, vec = lam[keep], vec[:, keep]
-    phi = _phi_functions(lam * h)
-    psi = phi * np.array([1.0, 1.0, 2.0, 6.0])  # ψ_k = ∫ e^{μ(1−s)} s^k ds = k! φ_{k+1}
-    c00 = 2 * psi[:, 3] - 3 * psi[:, 2] + psi[:, 0]
-    c01 = -2 * psi[:, 3] + 3 * psi[:, 2]
-    c10 = psi[:, 3] - 2 * psi[:, 2] + psi[:, 1]
-    c11 = psi[:, 3] - psi[:, 2]
-    # Outputs (p0, p1, p̈0, p̈1): p̈ = −M⁻¹K p − M⁻¹C (x_v + M⁻¹P η) + M⁻¹P η̇ + M⁻¹R η,
-    # i.e. the rows of A and B belonging to p̈0, p̈1, plus M⁻¹P η̇.
-    c_out = np.zeros((4, 8))
-    c_out[0, 0] = c_out[1, 1] = 1.0
-    c_out[2:] = a[4:6]
-    d_out = np.zeros((4, 2))
-    d_out[2:] = b[4:6]
-    e_out = np.zeros((4, 2))
-    e_out[2:] = mp[:2]
-    return DiscreteSubsystem(
-        symmetry=system.symmetry, step_s=h, eigenvalues=lam, transition=np.exp(lam * h),
-        value_weights=h * np.stack([c00, c01]), rate_weights=h**2 * np.stack([c10, c11]),
-        input_modal=input_modal, static_modal=static_modal,
-        output_modal=(c_out @ vec) * weight, output_feedthrough=d_out,
-        output_rate_feedthrough=e_out, eigenvector_condition=cond)
-
-
-def _advance(disc: DiscreteSubsystem, state: np.ndarray, eta: np.ndarray,
-             eta_dot: np.ndarray) -> np.ndarray:
-    """Modal states at samples 1..m given the state at sample 0 and inputs at 0..m.
-
-    ``eta`` and ``eta_dot`` have shape (2, m+1); returns shape (nm, m), complex.
-    """
-    g = disc.input_modal @ eta
-    gd = disc.input_modal @ eta_dot
-    vw, rw = disc.value_weights[..., None], disc.rate_weights[..., None]
-    forcing = vw[0] * g[:, :-1] + vw[1] * g[:, 1:] + rw[0] * gd[:, :-1] + rw[1] * gd[:, 1:]
-    out = np.empty(forcing.shape, dtype=complex)
-    for i, a in enumerate(disc.transition):  # one recursion per modal coordinate
-        out[i] = lfilter([1.0], [1.0, -a], forcing[i], zi=[a * state[i]])[0]
-    return out
-
-
-def _outputs(disc: DiscreteSubsystem, modal: np.ndarray, eta: np.ndarray,
-             eta_dot: np.ndarray) -> np.ndarray:
-    """Rows (p₀, p₁, p̈₀, p̈₁) at each sample, shape (4, m), real."""
-    return ((disc.output_modal @ modal).real + disc.output_feedthrough @ eta
-            + disc.output_rate_feedthrough @ eta_dot)
 
 
 def slowest_decay_time(vehicle: Vehicle | VehicleModel) -> float:
@@ -358,10 +130,7 @@ def slowest_decay_time(vehicle: Vehicle | VehicleModel) -> float:
         1/min(−Re λ) over the eigenvalues λ of both state matrices; ``inf`` if a mode is
         undamped [s].
     """
-    model = _as_model(vehicle)
-    sigma = min(float(np.min(-np.linalg.eigvals(state_space(s)[0]).real))
-                for s in (model.symmetric, model.antisymmetric))
-    return math.inf if sigma <= 0 else 1.0 / sigma
+    return max(integrator.slowest_decay_time(system) for system in _subsystems(_as_model(vehicle)))
 
 
 def default_run_in(vehicle: Vehicle | VehicleModel) -> float:
@@ -445,56 +214,113 @@ def _output_abscissae(model: VehicleModel, x_m: Sequence[float]) -> np.ndarray:
     return np.concatenate([[length / 2, l1, l2], extra])
 
 
+_AXLE_TO_INPUT = {"symmetric": SYMMETRIC_MODE_SIGNS / 4.0,
+                  "antisymmetric": ANTISYMMETRIC_MODE_SIGNS / 4.0}
+"""η± = (this matrix) · [η1, η2, η3, η4] per system: eqs 17–18 with the factor 1/4 of
+eqs 30–31 (DESIGN.md, slip 1)."""
+
+_BOUNCE = re.compile(r"\bzc\b")
+_PITCH = re.compile(r"\bθc\b")
+_BENDING = re.compile(r"\bT(\d+)\b")
+
+
+def _subsystems(model: VehicleModel) -> tuple[Subsystem, ...]:
+    """The independent systems of the model (eqs 21–22)."""
+    return (model.symmetric, model.antisymmetric)
+
+
+def carbody_participation(model: VehicleModel, system: Subsystem,
+                          x_m: np.ndarray) -> tuple[tuple[int, ...], np.ndarray]:
+    """Which coordinates of ``system`` move the carbody, and by how much at ``x_m``.
+
+    w(x) = zc + (x − L/2)·θc + Σₙ Xₙ(x)·Tₙ (eq 46 of [1]); a coordinate is recognised by
+    the symbol in its name (:data:`railride.model.assembly.SYMMETRIC_COORDINATES`): ``zc``
+    (factor 1), ``θc`` (factor x − L/2), ``T<n>`` (factor Xₙ(x), eq 2); the bogie
+    coordinates (names starting with "bogie") do not move the carbody.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The assembled model (carbody length L).
+    system : Subsystem
+        One of its systems.
+    x_m : numpy.ndarray
+        Abscissae from the rear end, shape (npts,) [m].
+
+    Returns
+    -------
+    tuple
+        The indices of the carbody coordinates, and the matrix of their factors, shape
+        (npts, k), such that w(x) = factors @ p[indices] [m per unit coordinate].
+
+    Raises
+    ------
+    ValueError
+        If a coordinate name is neither a carbody nor a bogie coordinate.
+    """
+    length = model.vehicle.carbody.length
+    indices, factors = [], []
+    for i, name in enumerate(system.coordinates):
+        bending = _BENDING.search(name)
+        if _BOUNCE.search(name):
+            factor = np.ones_like(x_m)
+        elif _PITCH.search(name):
+            factor = x_m - length / 2
+        elif bending:
+            factor = beam.mode_shape(int(bending.group(1)), x_m, length)
+        elif name.startswith("bogie"):
+            continue
+        else:
+            raise ValueError(f"coordinate {name!r} of the {system.symmetry} system: "
+                             "expected a carbody (zc, θc, T<n>) or a bogie coordinate")
+        indices.append(i)
+        factors.append(factor)
+    return tuple(indices), np.stack(factors, axis=1)
+
+
 InputFunction = Callable[[int, int], tuple[np.ndarray, np.ndarray]]
 
 
 def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
                inputs: InputFunction, x_out: np.ndarray,
                progress: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Run both systems over samples 0..n_total−1; keep samples n_skip.. of the outputs.
+    """Run every system over samples 0..n_total−1; keep samples n_skip.. of the outputs.
 
-    Returns the axle irregularity (4, n), displacement and acceleration (npts, n).
+    ``inputs(k0, k1)`` gives the axle irregularities and their rates at samples k0..k1−1,
+    shape (n_axles, k1 − k0). Returns the axle irregularity (n_axles, n), displacement and
+    acceleration (npts, n).
     """
     n_keep = n_total - n_skip
-    length = model.vehicle.carbody.length
-    x2, x3 = model.mode_shapes(x_out)
-    shape_sym = np.stack([np.ones_like(x_out), x2], axis=1)        # (zc, T2) → w
-    shape_anti = np.stack([x_out - length / 2, x3], axis=1)        # (θc, T3) → w
-    systems = [(discretise(model.symmetric, fs_hz), SYMMETRIC_MODE_SIGNS / 4.0, shape_sym),
-               (discretise(model.antisymmetric, fs_hz), ANTISYMMETRIC_MODE_SIGNS / 4.0,
-                shape_anti)]
-    axle = np.empty((4, n_keep))
+    channels = []
+    for system in _subsystems(model):
+        carbody, shape = carbody_participation(model, system, x_out)
+        signs = _AXLE_TO_INPUT[system.symmetry]
+        if signs.shape[0] != system.input_stiffness.shape[1]:
+            raise ValueError(f"the {system.symmetry} system has "
+                             f"{system.input_stiffness.shape[1]} inputs; expected "
+                             f"{signs.shape[0]} (eqs 17-18)")
+        disc = discretise(system, fs_hz, outputs=carbody, name=system.symmetry)
+        channels.append((ModalRecursion(disc), signs, shape, len(carbody)))
+    n_axles = SYMMETRIC_MODE_SIGNS.shape[1]
+    axle = np.empty((n_axles, n_keep))
     disp = np.zeros((x_out.size, n_keep))
     acc = np.zeros((x_out.size, n_keep))
-    states: list[np.ndarray] = []
-    last: list[tuple[np.ndarray, np.ndarray]] = []
+    chunk = CHUNK_SAMPLES
     with tqdm(total=n_total, unit="sample", disable=None if progress else True,
               desc="simulate") as bar:
-        for k0 in range(0, n_total, CHUNK_SAMPLES):
-            k1 = min(k0 + CHUNK_SAMPLES, n_total)
+        for k0 in range(0, n_total, chunk):
+            k1 = min(k0 + chunk, n_total)
             eta, eta_dot = inputs(k0, k1)
             lo, hi = max(k0, n_skip) - n_skip, k1 - n_skip
             sel = slice(max(n_skip - k0, 0), k1 - k0)
             if hi > lo:
                 axle[:, lo:hi] = eta[:, sel]
-            for i, (disc, signs, shape) in enumerate(systems):
+            for recursion, signs, shape, k in channels:
                 u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
-                if k0 == 0:
-                    first = disc.static_modal @ u[:, 0]
-                    modal = np.concatenate(
-                        [first[:, None], _advance(disc, first, u, ud)], axis=1)
-                    states.append(modal[:, -1])
-                    last.append((u[:, -1:], ud[:, -1:]))
-                else:
-                    u_prev, ud_prev = last[i]
-                    modal = _advance(disc, states[i], np.hstack([u_prev, u]),
-                                     np.hstack([ud_prev, ud]))
-                    states[i] = modal[:, -1]
-                    last[i] = (u[:, -1:], ud[:, -1:])
+                y = recursion.advance(u, ud, sel)
                 if hi > lo:
-                    y = _outputs(disc, modal[:, sel], u[:, sel], ud[:, sel])
-                    disp[:, lo:hi] += shape @ y[:2]
-                    acc[:, lo:hi] += shape @ y[2:]
+                    disp[:, lo:hi] += shape @ y[:k]
+                    acc[:, lo:hi] += shape @ y[k:]
             bar.update(k1 - k0)
     return axle, disp, acc
 
@@ -606,7 +432,7 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
     axle, disp, acc = _integrate(model, fs, n_run + n_out, n_run, inputs, x_out, progress)
     return SimulationResult(time_s=np.arange(n_out) / fs, speed_m_s=speed,
                             axle_irregularity_m=axle, x_m=x_out, displacement_m=disp,
-                            acceleration_m_s2=acc, run_in_s=n_run / fs)
+                            acceleration_m_s2=acc, run_in_s=n_run / fs, profile=profile)
 
 
 def _check_band(profile: object, speed: float, fs: float) -> None:
