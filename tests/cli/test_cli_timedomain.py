@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import re
 
 import numpy as np
 import pytest
@@ -89,6 +91,36 @@ def test_simulate_to_stdout(capsys):
     assert code == 0 and "simulated 400 samples" in err
     lines = stdout.splitlines()
     assert lines[0] == ",".join(SIMULATION_COLUMNS) and len(lines) == 401
+
+
+def test_simulate_dash_writes_the_file_text_to_stdout(tmp_path, capsys):
+    args = ["simulate", "--speed", "90", "--duration", "3", "--seed", "11"]
+    code, stdout, err = run(capsys, *args, "-o", "-")
+    assert code == 0 and "simulated 600 samples" in err and "seed 11" in err
+    assert not (tmp_path / "-").exists()
+    path = tmp_path / "r.csv"
+    assert run(capsys, *args, "-o", path)[0] == 0
+    assert stdout == path.read_text(encoding="utf-8")
+
+
+def test_simulate_prints_the_seed_it_drew_and_it_reproduces(tmp_path, capsys):
+    first, again = tmp_path / "a.csv", tmp_path / "b.csv"
+    code, stdout, _ = run(capsys, "simulate", "--speed", "90", "--duration", "1", "-o", first)
+    assert code == 0
+    seed = re.search(r"seed (\d+)", stdout).group(1)
+    code, _, _ = run(capsys, "simulate", "--speed", "90", "--duration", "1", "--seed", seed,
+                     "-o", again)
+    assert code == 0 and first.read_bytes() == again.read_bytes()
+
+
+def test_simulate_refuses_a_special_file_even_with_force(tmp_path, capsys):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    code, _, err = run(capsys, "simulate", "--speed", "90", "--duration", "1", "--seed", "1",
+                       "-o", fifo, "--force")
+    assert code == 2 and "is a named pipe (FIFO), not a regular file" in err
+    assert len(err.strip().splitlines()) == 1 and ".part" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
 
 
 def test_evaluate_simulation_file(run_file, capsys):

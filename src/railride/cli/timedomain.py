@@ -1,35 +1,26 @@
 """Time-domain commands: ``simulate`` (a run over a synthetic track) and ``evaluate``.
 
-``simulate`` draws a seeded synthetic profile from a track spectrum
-(:func:`railride.track.profile.synthesize_profile`) long enough not to repeat over the run
-(run-in included) and integrates the vehicle over it
-(:func:`railride.timedomain.simulate.simulate`);
+``simulate`` runs :func:`railride.timedomain.random_track.simulate_on_track` (a seeded
+synthetic profile long enough not to repeat over the run, run-in included, and the
+time-domain simulation over it) and writes the record with
+:meth:`railride.timedomain.result.SimulationResult.to_csv`;
 ``evaluate`` reads a CSV record (:mod:`railride.io.records`) and prints the EN 12299,
 Sperling and ISO 2631-1 measures (:func:`railride.timedomain.evaluate.evaluate_acceleration`).
 """
 
 from __future__ import annotations
 
-import csv
 import json
 import math
-import secrets
 import sys
 from pathlib import Path
 
 import click
-import numpy as np
 
 from railride.cli import common
-from railride.io.files import write_csv
-from railride.io.records import AXES, SIMULATION_COLUMNS, evaluate_file
-from railride.timedomain.simulate import default_run_in, simulate
-from railride.track.profile import synthesize_profile
-from railride.track.registry import track_spectrum
+from railride.io.records import AXES, evaluate_file
+from railride.timedomain.random_track import simulate_on_track
 from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M
-
-PROFILE_MARGIN_M = 1.0
-"""Extra profile length beyond the axles' first and last positions [m]."""
 
 
 def _wavelengths(text: str) -> tuple[float, float]:
@@ -60,8 +51,9 @@ def _wavelengths(text: str) -> tuple[float, float]:
               help="Sampling rate [Hz].")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Seed of the profile's random phases (default: drawn and printed).")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path),
-              help="CSV file to write (must not exist); default standard output.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, allow_dash=True,
+                                                path_type=Path),
+              help="CSV file to write (must not exist); '-' or none: standard output.")
 @common.force_option
 def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float | None,
                      length_m: float | None, track: str, wavelengths: str, fs_hz: float,
@@ -86,31 +78,18 @@ def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float 
             f"{fs:g} Hz: the shortest wavelength {band[0]:g} m at {speed:g} km/h is "
             f"{v / band[0]:.4g} Hz, above the Nyquist frequency; expected --fs > "
             f"{2 * v / band[0]:.4g} Hz or a longer MIN in --wavelengths", param_hint="'--fs'")
-    if seed is None:
-        seed = secrets.randbelow(2**31)
-    vehicle = common.load(vehicle_file)
-    spectrum = track_spectrum(track)
-    run_in = default_run_in(vehicle)
-    spread = vehicle.carbody.bogie_semi_spacing + vehicle.bogie.semi_wheelbase
-    # The rearmost axle starts the run-in at s = margin; the profile covers every axle.
-    start = PROFILE_MARGIN_M + spread + v * run_in
-    profile_length = v * (run_in + duration) + 2 * (spread + PROFILE_MARGIN_M)
-    profile = synthesize_profile(spectrum, profile_length, wavelength_band_m=band, seed=seed)
-    result = simulate(vehicle, profile, v, duration_s=duration, fs_hz=fs,
-                      start_position_m=start, run_in_s=run_in, progress=True)
-    columns = [result.time_s, *result.axle_irregularity_m, result.centre_acceleration,
-               result.bogie1_acceleration, result.bogie2_acceleration]
+    result = simulate_on_track(common.load(vehicle_file), track, v, duration_s=duration,
+                               fs_hz=fs, seed=seed, wavelength_band_m=band, progress=True)
+    profile = result.profile
     summary = (f"{result.time_s.size} samples at {fs:g} Hz ({duration:.6g} s, "
-               f"{v * duration:.6g} m) at {speed:g} km/h over {spectrum.name} "
-               f"{band[0]:g}-{band[1]:g} m, seed {seed}")
-    if output is None:
-        stream = sys.stdout
-        writer = csv.writer(stream, lineterminator="\n")
-        writer.writerow(SIMULATION_COLUMNS)
-        writer.writerows([[f"{x:.12g}" for x in row] for row in np.column_stack(columns)])
+               f"{v * duration:.6g} m) at {speed:g} km/h over "
+               f"{getattr(profile, 'spectrum_name', track)} {band[0]:g}-{band[1]:g} m, "
+               f"seed {getattr(profile, 'seed', seed)}")
+    if output is None or str(output) == "-":
+        result.to_csv(sys.stdout)
         click.echo(f"simulated {summary}", err=True)
         return
-    write_csv(output, SIMULATION_COLUMNS, columns, overwrite=force)
+    result.to_csv(output, overwrite=force)
     click.echo(f"wrote {output}: {summary}")
 
 

@@ -171,6 +171,18 @@ def _as_model(vehicle: Vehicle | VehicleModel) -> VehicleModel:
     )
 
 
+def _run_in(model: VehicleModel, run_in_s: float | None) -> float:
+    """The run-in [s]: ``run_in_s`` checked, or :func:`default_run_in` if None."""
+    if run_in_s is None:
+        return default_run_in(model)
+    run_in = float(run_in_s)
+    if not math.isfinite(run_in) or run_in < 0:
+        raise ParameterError(
+            f"run_in_s = {describe(run_in_s)}: expected a finite duration >= 0 [s]"
+        )
+    return run_in
+
+
 def _positive_finite(field: str, value: object, unit: str) -> float:
     try:
         number = float(value)  # type: ignore[arg-type]
@@ -401,14 +413,7 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
         raise ParameterError(
             f"start_position_m = {describe(start_position_m)}: expected a finite position [m]"
         )
-    if run_in_s is None:
-        run_in = default_run_in(model)
-    else:
-        run_in = float(run_in_s)
-        if not math.isfinite(run_in) or run_in < 0:
-            raise ParameterError(
-                f"run_in_s = {describe(run_in_s)}: expected a finite duration >= 0 [s]"
-            )
+    run_in = _run_in(model, run_in_s)
     if not (callable(getattr(profile, "elevation", None))
             and callable(getattr(profile, "slope", None))):
         raise ParameterError(
@@ -437,8 +442,11 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
 
 def _check_band(profile: object, speed: float, fs: float) -> None:
     band = getattr(profile, "wavelength_band_m", None)
-    if band is None:
-        return
+    if band is not None:
+        _check_band_values(band, speed, fs)
+
+
+def _check_band_values(band: ArrayLike, speed: float, fs: float) -> None:
     lmin = float(np.min(band))
     f_top = speed / lmin
     if f_top >= fs / 2:

@@ -1,0 +1,73 @@
+"""Tests of railride.timedomain.result: the simulation record exports itself.
+
+References: the CSV layout railride simulate has written since issue 4
+(railride.io.records.SIMULATION_COLUMNS, which the record reader recognises) and
+numpy.savetxt with fmt="%.12g", whose text the writer must reproduce byte for byte.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+
+from railride.errors import ParameterError
+from railride.io.records import SIMULATION_COLUMNS, evaluate_file, read_acceleration_csv
+from railride.model.vehicle import preset
+from railride.timedomain.random_track import simulate_on_track
+
+
+@pytest.fixture(scope="module")
+def result():
+    return simulate_on_track(preset(), "ore-b176-high", 40.0, duration_s=6.0, seed=2,
+                             run_in_s=1.0, x_m=[3.0, 20.25, 3.0])
+
+
+def test_table_has_the_cli_columns_then_the_extra_points(result):
+    table = result.to_table()
+    assert tuple(table)[:8] == SIMULATION_COLUMNS
+    assert tuple(table)[8:] == ("x3_acc_m_s2", "x20.25_acc_m_s2")  # x = 3 given twice
+    assert_array_equal(table["time_s"], result.time_s)
+    assert_array_equal(table["eta1_m"], result.axle_irregularity_m[0])
+    assert_array_equal(table["eta4_m"], result.axle_irregularity_m[3])
+    assert_array_equal(table["centre_acc_m_s2"], result.centre_acceleration)
+    assert_array_equal(table["bogie1_acc_m_s2"], result.bogie1_acceleration)
+    assert_array_equal(table["bogie2_acc_m_s2"], result.bogie2_acceleration)
+    assert_array_equal(table["x20.25_acc_m_s2"], result.acceleration_m_s2[4])
+
+
+def test_csv_text_is_savetxt_text(result, tmp_path):
+    table = result.to_table()
+    expected = io.StringIO()
+    expected.write(",".join(table) + "\n")
+    np.savetxt(expected, np.column_stack(list(table.values())), fmt="%.12g", delimiter=",")
+    path = tmp_path / "run.csv"
+    result.to_csv(path)
+    assert path.read_text(encoding="utf-8") == expected.getvalue()
+    stream = io.StringIO()
+    result.to_csv(stream)
+    assert stream.getvalue() == expected.getvalue()
+    with pytest.raises(ParameterError, match=r"exists already"):
+        result.to_csv(path)
+    result.to_csv(path, overwrite=True)
+    assert path.read_text(encoding="utf-8") == expected.getvalue()
+
+
+def test_record_reader_reads_what_to_csv_writes(result, tmp_path):
+    path = tmp_path / "run.csv"
+    result.to_csv(path)
+    record = read_acceleration_csv(path)
+    assert record.n_samples == result.time_s.size
+    assert_allclose(record.fs_hz, 200.0, rtol=1e-9)
+    # the default vertical column of a simulate file needs no --column; extra points make
+    # it a general record whose column is named
+    named = evaluate_file(path, columns={"az": "centre_acc_m_s2"})
+    assert named.columns == {"az": "centre_acc_m_s2"}
+    plain = tmp_path / "plain.csv"
+    simulate_on_track(preset(), "ore-b176-high", 40.0, duration_s=6.0, seed=2,
+                      run_in_s=1.0).to_csv(plain)
+    report = evaluate_file(plain)
+    assert report.columns == {"az": "centre_acc_m_s2"}
+    assert_allclose(report.result.a_zp95_m_s2, named.result.a_zp95_m_s2, rtol=1e-9)
