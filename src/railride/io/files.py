@@ -180,7 +180,7 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ParameterError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
-    options = {"newline": "", "encoding": "utf-8"} if "b" not in mode else {}
+    binary = "b" in mode
     with _sigterm_unwinds():
         tmp: str | None = None
         body_done = False
@@ -188,7 +188,8 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
             with _sigterm_deferred():
                 fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part",
                                            dir=folder)
-            with os.fdopen(fd, mode, **options) as handle:
+            with (os.fdopen(fd, mode) if binary
+                  else os.fdopen(fd, mode, newline="", encoding="utf-8")) as handle:
                 yield handle
                 body_done = True  # errors from here on are ours (flush, chmod, replace)
             umask = os.umask(0)
