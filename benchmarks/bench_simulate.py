@@ -13,11 +13,16 @@ Run:  PYTHONPATH=src /work/venv/bin/python benchmarks/bench_simulate.py [--help]
    profile evaluated continuously inside the right-hand side, over a shorter window
    (--ivp-seconds), both started from the static equilibrium at t = 0: measures the
    discretisation error itself.
+4. Writing the CSV of a --csv-seconds record (default 1200 s, issue 11) with
+   numpy.savetxt (fmt "%.12g", as railride did up to 0.1.0) and with
+   railride.io.files.write_table (blocks of rows formatted by one string operation), to
+   memory: the wall times and that the texts are byte-identical.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import math
 import time
 
@@ -30,9 +35,12 @@ from railride.frequency.geometric_filter import (
     SYMMETRIC_MODE_SIGNS,
     axle_positions,
 )
+from railride.io.files import write_table
 from railride.model.assembly import assemble_model
 from railride.model.vehicle import preset
-from railride.timedomain.simulate import default_run_in, simulate, state_space
+from railride.timedomain.integrator import state_space
+from railride.timedomain.random_track import simulate_on_track
+from railride.timedomain.simulate import default_run_in, simulate
 
 
 def make_profile(length_m: float, seed: int):
@@ -119,6 +127,8 @@ def main() -> None:
                         help="window of the solve_ivp comparison [s]")
     parser.add_argument("--repeat", type=int, default=3, help="timing repeats (best taken)")
     parser.add_argument("--seed", type=int, default=12345)
+    parser.add_argument("--csv-seconds", type=float, default=1200.0,
+                        help="record length of the CSV-writing comparison [s]")
     args = parser.parse_args()
 
     speed = args.speed_kmh / 3.6
@@ -183,6 +193,36 @@ def main() -> None:
           f"m/s^2 (max |a| {np.max(np.abs(acc_ivp)):.3f}); displacement "
           f"{np.max(np.abs(disp_ivp - short.displacement_m)):.3e} m "
           f"(max |w| {np.max(np.abs(disp_ivp)):.4f})")
+
+    bench_csv(model, speed, args)
+
+
+def bench_csv(model, speed, args) -> None:
+    """Section 4: numpy.savetxt against write_table on the same table."""
+    record = simulate_on_track(model, "ore-b176-high", speed, duration_s=args.csv_seconds,
+                               fs_hz=args.fs, seed=args.seed)
+    table = record.to_table()
+    header, columns = list(table), list(table.values())
+    data = np.column_stack(columns)
+    walls = {}
+    texts = {}
+    for name in ("savetxt", "write_table"):
+        best = math.inf
+        for _ in range(args.repeat):
+            buffer = io.StringIO()
+            t0 = time.perf_counter()
+            if name == "savetxt":
+                buffer.write(",".join(header) + "\n")
+                np.savetxt(buffer, data, fmt="%.12g", delimiter=",")
+            else:
+                write_table(buffer, header, columns)
+            best = min(best, time.perf_counter() - t0)
+        walls[name], texts[name] = best, buffer.getvalue()
+    same = texts["savetxt"] == texts["write_table"]
+    print(f"CSV of {data.shape[0]} rows x {data.shape[1]} columns ({args.csv_seconds:g} s at "
+          f"{args.fs:g} Hz, {len(texts['savetxt']) / 1e6:.1f} MB): numpy.savetxt "
+          f"{walls['savetxt']:.3f} s, write_table {walls['write_table']:.3f} s "
+          f"({walls['savetxt'] / walls['write_table']:.2f}x); byte-identical: {same}")
 
 
 if __name__ == "__main__":

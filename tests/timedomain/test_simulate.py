@@ -13,6 +13,7 @@ Error model stated in railride.timedomain.simulate and checked here: an input co
 relative response error (2 pi f / fs)^4 / 720 (cubic-Hermite input, exact integration).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -23,6 +24,7 @@ from scipy.integrate import solve_ivp
 from railride.errors import ParameterError
 from railride.frequency.geometric_filter import axle_positions
 from railride.frequency.response import partial_response
+from railride.model import beam
 from railride.model.assembly import assemble_model
 from railride.model.modal import modal_analysis
 from railride.model.vehicle import preset
@@ -372,3 +374,69 @@ def test_undamped_vehicle_caps_default_run_in():
     assert slowest_decay_time(undamped) > 1e6
     with pytest.warns(AccuracyWarning, match=r"capped at 600 s"):
         assert default_run_in(undamped) == MAX_DEFAULT_RUN_IN_S
+
+
+def _permuted(system, order):
+    """The same system with its coordinates listed in ``order``."""
+    return dataclasses.replace(
+        system, mass=system.mass[np.ix_(order, order)],
+        damping=system.damping[np.ix_(order, order)],
+        stiffness=system.stiffness[np.ix_(order, order)],
+        input_damping=system.input_damping[order], input_stiffness=system.input_stiffness[order],
+        coordinates=tuple(system.coordinates[i] for i in order),
+        energy_weights=system.energy_weights[order])
+
+
+def _with_decoupled_mode(system, name, mass, stiffness, damping, at):
+    """The system with one more coordinate, uncoupled and unexcited, inserted at ``at``."""
+    def grow(matrix, value):
+        out = np.insert(np.insert(matrix, at, 0.0, axis=0), at, 0.0, axis=1)
+        out[at, at] = value
+        return out
+    return dataclasses.replace(
+        system, mass=grow(system.mass, mass), damping=grow(system.damping, damping),
+        stiffness=grow(system.stiffness, stiffness),
+        input_damping=np.insert(system.input_damping, at, 0.0, axis=0),
+        input_stiffness=np.insert(system.input_stiffness, at, 0.0, axis=0),
+        coordinates=system.coordinates[:at] + (name,) + system.coordinates[at:],
+        energy_weights=np.insert(system.energy_weights, at, 1.0))
+
+
+def test_carbody_participation_reads_the_coordinate_names(model):
+    x = np.array([0.0, 5.0, 13.2, 26.4])
+    length = model.vehicle.carbody.length
+    x2, x3 = model.mode_shapes(x)
+    idx, shape = sim.carbody_participation(model, model.symmetric, x)
+    assert idx == (0, 1)
+    assert_allclose(shape, np.stack([np.ones_like(x), x2], axis=1), rtol=0, atol=0)
+    idx, shape = sim.carbody_participation(model, model.antisymmetric, x)
+    assert idx == (0, 1)
+    assert_allclose(shape, np.stack([x - length / 2, x3], axis=1), rtol=0, atol=0)
+    names = ("carbody roll φc [rad]",) + model.symmetric.coordinates[1:]
+    odd = dataclasses.replace(model.symmetric, coordinates=names)
+    with pytest.raises(ValueError, match=r"'carbody roll φc \[rad\]' of the symmetric system"):
+        sim.carbody_participation(model, odd, x)
+
+
+def test_driver_takes_sizes_and_layout_from_the_model(model):
+    """Reordered coordinates and a fifth (unexcited) one change nothing but round-off."""
+    profile = RandomProfile(seed=4, speed_m_s=40.0, f_max_hz=15.0)
+    args = dict(duration_s=2.0, run_in_s=0.5, x_m=[2.0, 20.0])
+    ref = simulate(model, profile, 40.0, **args)
+    # bogie coordinates first: the carbody coordinates are found by name, not position
+    shuffled = dataclasses.replace(model, symmetric=_permuted(model.symmetric, [2, 0, 3, 1]),
+                                   antisymmetric=_permuted(model.antisymmetric, [3, 1, 2, 0]))
+    res = simulate(shuffled, profile, 40.0, **args)
+    assert_allclose(res.displacement_m, ref.displacement_m, rtol=1e-9, atol=1e-15)
+    assert_allclose(res.acceleration_m_s2, ref.acceleration_m_s2, rtol=1e-9, atol=1e-12)
+    # a 5-DOF symmetric system with a second symmetric bending mode T4 that nothing excites
+    body = model.vehicle.carbody
+    mm4 = beam.modal_mass(4, body.mass, body.length)
+    km4 = beam.modal_stiffness(4, body.bending_stiffness, body.length)
+    grown = dataclasses.replace(model, symmetric=_with_decoupled_mode(
+        model.symmetric, "symmetric bending T4 [-]", mm4, km4, 1e-3 * km4, at=2))
+    idx, _ = sim.carbody_participation(grown, grown.symmetric, ref.x_m)
+    assert idx == (0, 1, 2) and grown.symmetric.mass.shape == (5, 5)
+    res = simulate(grown, profile, 40.0, **args)
+    assert_allclose(res.displacement_m, ref.displacement_m, rtol=1e-9, atol=1e-15)
+    assert_allclose(res.acceleration_m_s2, ref.acceleration_m_s2, rtol=1e-9, atol=1e-12)
