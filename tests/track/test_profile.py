@@ -193,3 +193,11 @@ def test_errors_and_warnings() -> None:
     profile = synthesize_profile(spectrum, 100.0, seed=1)
     with pytest.raises(ParameterError, match=r"contains NaN or inf; expected finite positions"):
         profile.elevation([0.0, np.nan])
+
+
+def test_profile_is_a_track_profile_like() -> None:
+    from railride.track.profile import TrackProfileLike
+
+    profile = synthesize_profile(track_spectrum("ore-b176-high"), 100.0, seed=1)
+    assert isinstance(profile, TrackProfileLike)
+    assert not isinstance(object(), TrackProfileLike)

@@ -11,14 +11,12 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from typing import IO, TYPE_CHECKING
+from typing import IO
 
 import numpy as np
 
 from railride.io.files import write_csv, write_table
-
-if TYPE_CHECKING:
-    from railride.timedomain.simulate import TrackProfileLike
+from railride.track.profile import TrackProfileLike
 
 __all__ = ["SimulationResult"]
 

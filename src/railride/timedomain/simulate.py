@@ -60,7 +60,6 @@ import math
 import re
 import warnings
 from collections.abc import Callable, Sequence
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -79,6 +78,7 @@ from railride.model.vehicle import Vehicle
 from railride.timedomain import integrator
 from railride.timedomain.integrator import ModalRecursion, discretise
 from railride.timedomain.result import SimulationResult
+from railride.track.profile import TrackProfileLike
 
 __all__ = [
     "CHUNK_SAMPLES",
@@ -101,19 +101,6 @@ MAX_DEFAULT_RUN_IN_S = 600.0
 
 CHUNK_SAMPLES = 32768
 """Samples per chunk: bounds the memory of the track evaluation and the state history."""
-
-
-@runtime_checkable
-class TrackProfileLike(Protocol):
-    """Any vertical track profile: elevation η(s) [m] and slope dη/ds [-] at positions s [m]."""
-
-    def elevation(self, position_m: ArrayLike) -> np.ndarray:
-        """Vertical irregularity η at positions ``position_m`` [m]."""
-        ...
-
-    def slope(self, position_m: ArrayLike) -> np.ndarray:
-        """Slope dη/ds at positions ``position_m`` [-]."""
-        ...
 
 
 def slowest_decay_time(vehicle: Vehicle | VehicleModel) -> float:
@@ -373,7 +360,7 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
         an attribute ``wavelength_band_m`` (λ_min, λ_max) [m], if present, is checked
         against the sampling rate.
     speed_m_s : float
-        Vehicle speed V [m/s].
+        Vehicle speed V [m s⁻¹].
     duration_s : float
         Duration of the output record [s].
     fs_hz : float, optional
@@ -471,13 +458,13 @@ def simulate_axle_inputs(vehicle: Vehicle | VehicleModel, speed_m_s: float, time
     vehicle : Vehicle or VehicleModel
         The vehicle or its assembled model.
     speed_m_s : float
-        Vehicle speed V, recorded in the result [m/s].
+        Vehicle speed V, recorded in the result [m s⁻¹].
     time_s : array_like
         Uniformly spaced, increasing sample times, shape (nt,), nt ≥ 2 [s].
     eta : array_like
         Irregularity under axles 1..4 (axle 1 leading), shape (4, nt) [m].
     eta_dot : array_like
-        Its time derivative, shape (4, nt) [m/s].
+        Its time derivative, shape (4, nt) [m s⁻¹].
     x_m : sequence of float, optional
         Extra output abscissae from the rear end, 0 ≤ x ≤ L [m].
 

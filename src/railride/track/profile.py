@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,13 +55,26 @@ from railride.track.spectra import (
     wavelength_band_to_wavenumbers,
 )
 
-__all__ = ["TrackProfile", "synthesize_profile"]
+__all__ = ["TrackProfile", "TrackProfileLike", "synthesize_profile"]
 
 _TAYLOR_TERMS = 18  # (pi/4)^18 / 18! < 1e-17: truncation below double round-off
 _CHUNK_POSITIONS = 65536  # positions per chunk of the fast evaluation
 _DIRECT_CHUNK_ELEMENTS = 2**22  # positions x components per chunk of the direct sum
 
 _Derivative = Literal[0, 1]
+
+
+@runtime_checkable
+class TrackProfileLike(Protocol):
+    """Any vertical track profile: elevation η(s) [m] and slope dη/ds [-] at positions s [m]."""
+
+    def elevation(self, position_m: ArrayLike) -> NDArray[np.float64]:
+        """Vertical irregularity η at positions ``position_m`` [m]."""
+        ...
+
+    def slope(self, position_m: ArrayLike) -> NDArray[np.float64]:
+        """Slope dη/ds at positions ``position_m`` [-]."""
+        ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -347,7 +360,7 @@ def synthesize_profile(
     step = (omega_hi - omega_lo) / count
     edges = omega_lo + step * np.arange(count + 1)
     edges[-1] = omega_hi
-    centres = omega_lo + step * (np.arange(count) + 0.5)
+    centres: NDArray[np.float64] = omega_lo + step * (np.arange(count, dtype=np.float64) + 0.5)
     variance = spectrum.band_variance(edges[:-1], edges[1:])
     rng = np.random.default_rng(seed_value)
     phases = rng.uniform(0.0, 2.0 * math.pi, size=count)
