@@ -7,6 +7,7 @@ real subprocess ended by SIGTERM; numpy.savetxt for the CSV text.
 
 from __future__ import annotations
 
+import errno
 import io
 import os
 import signal
@@ -137,6 +138,15 @@ def test_errors_name_the_users_path_not_the_part_file(tmp_path, monkeypatch):
     with pytest.raises(PermissionError, match=r"Permission denied: '.*out.csv'$") as info:
         write_csv(path, ["a"], [np.zeros(1)])
     assert ".part" not in str(info.value)
+
+
+def test_a_full_disk_while_writing_names_the_users_path(tmp_path):
+    path = tmp_path / "out.txt"
+    with pytest.raises(OSError, match=r"^\[Errno 28\] No space left on device: '.*out.txt'$"):
+        with safe_output(path) as fh:
+            fh.write("half")
+            raise OSError(errno.ENOSPC, "No space left on device")  # as write() raises it
+    assert listing(tmp_path) == []
 
 
 def test_errors_of_the_callers_block_pass_unchanged_and_clean_up(tmp_path):

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import errno
 import os
 import signal
 import stat
@@ -48,6 +49,10 @@ _SIGTERM_EXIT_STATUS = 128 + signal.SIGTERM
 
 _KINDS = ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+_WRITE_ERRNOS = frozenset(getattr(errno, name) for name in
+                          ("ENOSPC", "EDQUOT", "EFBIG", "EIO", "EROFS") if hasattr(errno, name))
+"""Errors of writing to the open file (it names no file): reported with the user's path."""
 
 _sigterm_lock = threading.Lock()
 _sigterm_users = 0
@@ -202,7 +207,8 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(tmp)
             if isinstance(exc, OSError) and (
-                    body_done or tmp is None or tmp in (exc.filename, exc.filename2)):
+                    body_done or tmp is None or tmp in (exc.filename, exc.filename2)
+                    or (exc.filename is None and exc.errno in _WRITE_ERRNOS)):
                 raise _renamed(exc, path) from None
             raise
 
