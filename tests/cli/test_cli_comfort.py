@@ -103,7 +103,7 @@ def test_sweep_csv_matches_the_library(tmp_path, capsys):
     (["--parameter", "secondary.vertical_stiffness", "--values", "3 kg"],
      "has units of kg"),
     (["--parameter", "secondary.vertical_stiffness", "--values", "-1"],
-     "secondary.vertical_stiffness = -1.0: expected a positive value"),
+     "secondary.vertical_stiffness = -1.0 N/m: expected a positive"),
 ])
 def test_sweep_bad_input(tmp_path, capsys, args, message):
     out = tmp_path / "s.csv"

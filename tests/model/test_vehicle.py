@@ -74,8 +74,8 @@ def test_replace_is_validated():
     assert_allclose(w.carbody.first_bending_damping_ratio, 0.02, rtol=1e-12)
     with pytest.raises(ParameterError, match="'secondary__vertical_stifness': unknown"):
         v.replace(secondary__vertical_stifness=1.0)
-    with pytest.raises(ParameterError, match=r"secondary.vertical_stiffness = -1.0: expected a "
-                                             r"positive value \[N/m\]"):
+    with pytest.raises(ParameterError, match=r"secondary.vertical_stiffness = -1.0 N/m: expected "
+                                             r"a positive, finite value in N/m"):
         v.replace(secondary__vertical_stiffness=-1.0)
 
 
@@ -92,41 +92,48 @@ def mutate(path, value):
 
 
 CASES = [
-    (("carbody", "mass"), KeyError, r"missing key carbody.mass \[kg\]"),
-    (("bogie", "semi_wheelbase"), KeyError, r"missing key bogie.semi_wheelbase \[m\]"),
-    (("name",), KeyError, r"missing key 'name'"),
-    (("primary",), KeyError, r"missing key 'primary'"),
-    (("carbody", "mas"), 3.0, r"unknown key carbody.mas; expected one of"),
-    (("extra",), 1, r"unknown key 'extra' at top level"),
-    (("carbody", "mass"), 0.0, r"carbody.mass = 0.0: expected a positive value \[kg\]"),
-    (("carbody", "mass"), -5.0, r"carbody.mass = -5.0: expected a positive value"),
-    (("bogie", "pitch_inertia"), 0.0, r"bogie.pitch_inertia = 0.0: expected a positive"),
-    (("carbody", "length"), -1.0, r"carbody.length = -1.0: expected a positive"),
-    (("primary", "vertical_stiffness"), 0.0, r"primary.vertical_stiffness = 0.0: expected a"),
+    (("carbody", "mass"), KeyError, r"carbody.mass = \(missing\): expected a value in kg"),
+    (("bogie", "semi_wheelbase"), KeyError, r"bogie.semi_wheelbase = \(missing\): expected a "
+                                            r"value in m"),
+    (("name",), KeyError, r"name = \(missing\): expected a string"),
+    (("primary",), KeyError, r"primary = \(missing\): expected a \[primary\] table"),
+    (("carbody", "mas"), 3.0, r"carbody.mas = 3.0: expected one of the \[carbody\] keys "
+                             r"'bending_damping', 'bending_stiffness'"),
+    (("extra",), 1, r"extra = 1: expected one of the top-level keys 'bogie', 'carbody'"),
+    (("carbody", "mass"), 0.0, r"carbody.mass = 0.0 kg: expected a positive, finite value in kg"),
+    (("carbody", "mass"), -5.0, r"carbody.mass = -5.0 kg: expected a positive"),
+    (("bogie", "pitch_inertia"), 0.0, r"bogie.pitch_inertia = 0.0 kg m\^2: expected a positive"),
+    (("carbody", "length"), -1.0, r"carbody.length = -1.0 m: expected a positive"),
+    (("primary", "vertical_stiffness"), 0.0, r"primary.vertical_stiffness = 0.0 N/m: expected a"),
     (("carbody", "first_bending_frequency"), 0.0,
-     r"carbody.first_bending_frequency = 0.0: expected a positive value \[Hz\]"),
+     r"carbody.first_bending_frequency = 0.0 Hz: expected a positive, finite value in Hz"),
     (("secondary", "vertical_damping"), -1.0,
-     r"secondary.vertical_damping = -1.0: expected a non-negative value"),
+     r"secondary.vertical_damping = -1.0 N s/m: expected a non-negative, finite value"),
     (("carbody", "first_bending_damping_ratio"), -0.1,
      r"first_bending_damping_ratio = -0.1: expected a non-negative"),
-    (("carbody", "mass"), float("nan"), r"carbody.mass = nan: expected a finite"),
-    (("secondary", "link_height_bogie"), float("inf"), r"link_height_bogie = inf: expected a"),
+    (("carbody", "mass"), float("nan"), r"carbody.mass = nan kg: expected a finite value in kg"),
+    (("secondary", "link_height_bogie"), float("inf"),
+     r"link_height_bogie = inf m: expected a finite value in m"),
     (("secondary", "vertical_stiffness"), "300 kg",
-     r"secondary.vertical_stiffness = '300 kg': has units of kg .* expected a quantity "
-     r"convertible to N/m"),
+     r"secondary.vertical_stiffness = '300 kg': expected a quantity convertible to N/m; "
+     r"it has units of kg"),
     (("secondary", "vertical_stiffness"), "three hundred",
-     r"secondary.vertical_stiffness = 'three hundred': cannot read it as a quantity"),
+     r"secondary.vertical_stiffness = 'three hundred': expected a number with an optional "
+     r"unit convertible to N/m"),
     (("secondary", "vertical_stiffness"), True, r"vertical_stiffness = True: expected a number"),
     (("bogie", "semi_wheelbase"), 9.5,
-     r"bogie.semi_wheelbase = 9.5: expected less than carbody.bogie_semi_spacing"),
+     r"bogie.semi_wheelbase = 9.5 m: expected less than carbody.bogie_semi_spacing = 9.5 m"),
     (("carbody", "bogie_semi_spacing"), 13.2,
-     r"carbody.bogie_semi_spacing = 13.2: expected less than half the carbody length"),
+     r"carbody.bogie_semi_spacing = 13.2 m: expected less than half the carbody length"),
     (("carbody", "bending_stiffness"), 5e9,
-     r"carbody: both of carbody.bending_stiffness and carbody.first_bending_frequency given"),
+     r"carbody.bending_stiffness = 5000000000.0 N m\^2: expected exactly one of "
+     r"carbody.bending_stiffness and carbody.first_bending_frequency; both are given"),
     (("carbody", "first_bending_frequency"), KeyError,
-     r"carbody: neither of carbody.bending_stiffness and carbody.first_bending_frequency"),
+     r"carbody.bending_stiffness = \(missing\): expected exactly one of "
+     r"carbody.bending_stiffness and carbody.first_bending_frequency; neither is given"),
     (("carbody", "bending_damping"), 1e6,
-     r"both of carbody.bending_damping and carbody.first_bending_damping_ratio"),
+     r"expected exactly one of carbody.bending_damping and "
+     r"carbody.first_bending_damping_ratio; both are given"),
     (("name",), 5, r"name = 5: expected a string"),
     (("bogie",), 3.0, r"bogie = 3.0: expected a \[bogie\] table"),
 ]
@@ -142,7 +149,8 @@ def test_invalid_vehicle_is_rejected(path, value, message):
 def test_error_names_the_file(tmp_path):
     p = tmp_path / "bad.toml"
     p.write_text(preset_text().replace("mass = 3200.0", "mass = -1"))
-    with pytest.raises(VehicleFileError, match=r"bad.toml: bogie.mass = -1.0"):
+    with pytest.raises(VehicleFileError,
+                       match=r"bad.toml: bogie.mass = -1 kg: expected a positive"):
         load_vehicle(p)
 
 

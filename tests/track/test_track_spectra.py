@@ -109,9 +109,10 @@ def test_temporal_psd_eq64_and_same_variance(speed_m_s: float) -> None:
 
 def test_spatial_to_temporal_is_s_over_v() -> None:
     assert_allclose(spatial_to_temporal_psd([2.0, 4.0], 8.0), [0.25, 0.5], rtol=0)
-    with pytest.raises(ParameterError, match=r"speed_m_s=0\.0 is invalid; expected a finite"):
+    with pytest.raises(ParameterError,
+                       match=r"speed_m_s = 0\.0 m/s: expected a positive, finite speed in m/s"):
         spatial_to_temporal_psd(1.0, 0.0)
-    with pytest.raises(ParameterError, match=r"speed_m_s=-1 is invalid"):
+    with pytest.raises(ParameterError, match=r"speed_m_s = -1 m/s: expected a positive, finite"):
         track_spectrum("ore-b176-high").temporal_psd(1.0, -1)
 
 
@@ -189,18 +190,20 @@ def test_one_sided_cycles_conversion_preserves_variance() -> None:
 
 
 def test_option_and_name_errors_list_valid_values() -> None:
-    with pytest.raises(ParameterError, match=r"sidedness='single' is not valid; expected one "
+    with pytest.raises(ParameterError, match=r"sidedness = 'single': expected one "
                                              r"of 'one-sided', 'two-sided', 'railride'"):
         psd_to_railride(1.0, frequency_unit="rad/m", sidedness="single")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match=r"frequency_unit='Hz' is not valid; expected one "
+    with pytest.raises(ParameterError, match=r"frequency_unit = 'Hz': expected one "
                                              r"of 'rad/m', 'cycle/m'"):
         to_wavenumber_rad_m(1.0, "Hz")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match=r"'ore-b176' is neither a known name nor a CSV "
-                                             r"path; expected one of 'ore-b176-high'.*'fra-6'"):
+    with pytest.raises(ParameterError, match=r"track = 'ore-b176': expected a track spectrum "
+                                             r"name, one of 'ore-b176-high'.*'fra-6', or the "
+                                             r"path of a .csv file"):
         track_spectrum("ore-b176")
-    with pytest.raises(ParameterError, match=r"wavenumber_rad_m contains negative values"):
+    with pytest.raises(ParameterError, match=r"wavenumber_rad_m = -1.0 rad/m at index 0: expected "
+                                             r"wavenumbers >= 0 rad/m"):
         track_spectrum("fra-1").spatial_psd([-1.0, 1.0])
-    with pytest.raises(ParameterError, match=r"wavelength_band_m=\(5.0, 1.0\) is invalid"):
+    with pytest.raises(ParameterError, match=r"wavelength_band_m = \(5.0, 1.0\): expected a pair"):
         track_variance(track_spectrum("fra-1"), (5.0, 1.0))
     assert len(TRACK_NAMES) == 10
 
@@ -254,8 +257,8 @@ def test_csv_mm2_and_rad_units(tmp_path: Path) -> None:
 
 def test_csv_range_and_extrapolation(tmp_path: Path) -> None:
     (tmp_path / "t.csv").write_text("f [rad/m], S [m^2/(rad/m)]\n0.1, 1e-4\n1.0, 1e-6\n")
-    with pytest.raises(ParameterError, match=r"has no data at wavenumber 2\.0 rad/m; expected "
-                                             r"0\.1 <= wavenumber <= 1 rad/m"):
+    with pytest.raises(ParameterError, match=r"wavenumber = 2\.0 rad/m: expected "
+                                             r"0\.1 <= wavenumber <= 1 rad/m, the range of"):
         track_spectrum(tmp_path / "t.csv").spatial_psd(2.0)
     extra = track_spectrum(tmp_path / "t.csv", extrapolate=True)
     # Slope -2 from one segment; table values are S/pi... x pi: continuation S ~ O^-2.
@@ -268,26 +271,28 @@ def test_csv_range_and_extrapolation(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("content", "message"),
     [
-        ("", r"no header line; expected a header naming the units"),
-        ("f, S\n1, 2\n", r"line 1, column 1: header cell 'f' names no unit in square brackets"),
-        ("f [Hz], S [m^2/(rad/m)]\n", r"line 1, column 1: unknown spatial-frequency unit 'hz'; "
+        ("", r"header line = \(missing\): expected a header naming the units"),
+        ("f, S\n1, 2\n", r"line 1, column 1 \(header\) = 'f': expected a column name with its "
+                         r"unit in square brackets"),
+        ("f [Hz], S [m^2/(rad/m)]\n", r"line 1, column 1 \(spatial-frequency unit\) = 'hz': "
                                       r"expected one of 'rad/m', 'cycle/m'"),
-        ("f [rad/m], S [m^2/Hz]\n", r"line 1, column 2: unknown PSD unit 'm\^2/hz'; expected "
+        ("f [rad/m], S [m^2/Hz]\n", r"line 1, column 2 \(PSD unit\) = 'm\^2/hz': expected "
                                     r"one of 'm\^2/\(rad/m\)'"),
         ("# c\nf [rad/m], S [m^2/(rad/m)]\n0.1, 1\n0.2, abc\n",
-         r"line 4, column 2 \(PSD\): 'abc' is not a number; expected a finite number > 0"),
+         r"line 4, column 2 \(PSD\) = 'abc': expected a finite number > 0; it is not a number"),
         ("f [rad/m], S [m^2/(rad/m)]\n0, 1\n0.2, 1\n",
-         r"line 2, column 1 \(spatial frequency\): '0' is not allowed; expected a finite number"),
+         r"line 2, column 1 \(spatial frequency\) = '0': expected a finite number > 0"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.1, -1\n0.2, 1\n",
-         r"line 2, column 2 \(PSD\): '-1' is not allowed; expected a finite number > 0"),
+         r"line 2, column 2 \(PSD\) = '-1': expected a finite number > 0"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.2, 1\n0.1, 1\n",
-         r"line 3, column 1 \(spatial frequency\): '0.1' is below the previous value 0.2 "
-         r"\(line 2\); expected strictly increasing"),
+         r"line 3, column 1 \(spatial frequency\) = '0.1': expected strictly increasing "
+         r"frequencies; it is below the previous value 0.2 \(line 2\)"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1\n0.1, 2\n",
-         r"line 3, column 1 \(spatial frequency\): '0.1' duplicates the previous value"),
-        ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1\n", r"1 data row\(s\); expected at least 2"),
-        ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1, 3\n", r"line 2: 3 cell\(s\) in '0.1, 1, 3'; "
-                                                    r"expected 2"),
+         r"line 3, column 1 \(spatial frequency\) = '0.1': expected strictly increasing "
+         r"frequencies; it duplicates the previous value"),
+        ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1\n", r"data rows = 1: expected at least 2"),
+        ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1, 3\n", r"line 2 = '0.1, 1, 3': expected 2 cells "
+                                                    r"\(spatial frequency, PSD\); it has 3"),
     ],
 )
 def test_csv_errors(tmp_path: Path, content: str, message: str) -> None:
@@ -299,5 +304,6 @@ def test_csv_errors(tmp_path: Path, content: str, message: str) -> None:
 
 
 def test_csv_missing_file(tmp_path: Path) -> None:
-    with pytest.raises(DataFileError, match=r"nope\.csv: track spectrum file does not exist"):
+    with pytest.raises(DataFileError,
+                       match=r"nope\.csv = \(missing\): expected an existing CSV file"):
         track_spectrum(str(tmp_path / "nope.csv"))

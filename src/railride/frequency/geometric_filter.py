@@ -24,7 +24,19 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from railride.errors import ParameterError, describe
+from railride import validation as check
+
+__all__ = [
+    "ANTISYMMETRIC_MODE_SIGNS",
+    "SYMMETRIC_MODE_SIGNS",
+    "GeometricFilter",
+    "axle_positions",
+    "check_frequency",
+    "check_speed",
+    "filter_factors",
+    "filter_zero_frequencies",
+    "geometric_filter",
+]
 
 SYMMETRIC_MODE_SIGNS = np.array([[1.0, 1.0, 1.0, 1.0], [1.0, -1.0, -1.0, 1.0]])
 """Rows: axle signs of η1⁺ (symmetric bounce) and η2⁺ (symmetric pitch), eq 17 [-].
@@ -55,41 +67,35 @@ def axle_positions(bogie_semi_spacing: float, semi_wheelbase: float) -> np.ndarr
 
 
 def check_speed(speed_m_s: ArrayLike, field: str = "speed") -> np.ndarray:
-    """Return the speed(s) as a float array after checking they are positive and finite.
+    """Return the speed(s) V as a float array after checking they are positive and finite.
+
+    A thin name for :func:`railride.validation.speeds_m_s`, kept for the stages that
+    import it.
 
     Parameters
     ----------
     speed_m_s : array_like
-        Vehicle speed(s) V [m/s].
+        Vehicle speed(s) V [m s⁻¹].
     field : str
         Name used in error messages.
     """
-    speed = np.asarray(speed_m_s, dtype=float)
-    bad = ~np.isfinite(speed) | (speed <= 0)
-    if np.any(bad):
-        raise ParameterError(
-            f"{field} = {describe(speed[bad].ravel()[0].item())} m/s: "
-            "expected a positive, finite speed"
-        )
-    return speed
+    return check.speeds_m_s(field, speed_m_s)
 
 
 def check_frequency(frequency_hz: ArrayLike, field: str = "frequency_hz") -> np.ndarray:
     """Return the frequency grid as a 1-D float array after checking it [Hz].
 
-    The grid must be one-dimensional, finite, non-negative and strictly increasing.
+    The grid must be one-dimensional, non-empty, finite, non-negative and strictly
+    increasing; a thin name for :func:`railride.validation.frequencies_hz`.
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequencies f [Hz].
+    field : str
+        Name used in error messages.
     """
-    f = np.asarray(frequency_hz, dtype=float)
-    if f.ndim != 1 or f.size == 0:
-        raise ParameterError(
-            f"{field}: expected a non-empty 1-D array of frequencies [Hz], got shape {f.shape}"
-        )
-    if not np.all(np.isfinite(f)) or np.any(f < 0):
-        bad = f[~np.isfinite(f) | (f < 0)][0]
-        raise ParameterError(f"{field} contains {bad!r}: expected finite values >= 0 Hz")
-    if f.size > 1 and np.any(np.diff(f) <= 0):
-        raise ParameterError(f"{field}: expected strictly increasing frequencies")
-    return f
+    return check.frequencies_hz(field, frequency_hz)
 
 
 @dataclass(frozen=True)
@@ -190,5 +196,5 @@ def filter_zero_frequencies(distance_m: float, speed_m_s: float, fmax_hz: float,
         k = np.arange(1, int(2 * distance_m * fmax_hz / speed_m_s) + 2)
         f = k * speed_m_s / (2 * distance_m)
     else:
-        raise ParameterError(f"kind = {kind!r}: expected 'cos' or 'sin'")
+        raise check.error("kind", kind, "one of 'cos', 'sin'")
     return f[f <= fmax_hz]

@@ -32,7 +32,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from railride.errors import ParameterError, VehicleFileError, describe
+from railride import validation as check
+from railride.errors import ParameterError, VehicleFileError
 from railride.model import beam
 from railride.units import to_si
 
@@ -95,19 +96,16 @@ EITHER_OR = {
 """Pairs of keys of which exactly one must be given."""
 
 
-def _check_value(field: str, value: float, rule: Rule, unit: str) -> float:
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ParameterError(f"{field} = {describe(value)}: expected a number [{unit}]")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ParameterError(f"{field} = {describe(value)}: expected a finite number [{unit}]")
-    if rule == "positive" and value <= 0.0:
-        raise ParameterError(f"{field} = {describe(value)}: expected a positive value [{unit}]")
-    if rule == "non-negative" and value < 0.0:
-        raise ParameterError(
-            f"{field} = {describe(value)}: expected a non-negative value [{unit}]"
-        )
-    return value
+_RULE_CHECKS = {
+    "positive": check.positive_finite,
+    "non-negative": check.non_negative_finite,
+    "any": check.finite,
+}
+"""The check of each :data:`Rule` (see :mod:`railride.validation`)."""
+
+
+def _check_value(field: str, value: object, rule: Rule, unit: str) -> float:
+    return _RULE_CHECKS[rule](field, value, unit)
 
 
 def _spec(section: str, key: str) -> FieldSpec:
@@ -150,11 +148,10 @@ class Carbody:
     def __post_init__(self) -> None:
         _validate_fields(self, "carbody")
         if self.bogie_semi_spacing >= self.length / 2:
-            raise ParameterError(
-                f"carbody.bogie_semi_spacing = {self.bogie_semi_spacing!r}: expected less "
-                f"than half the carbody length ({self.length / 2!r} m); the bogies must be "
-                "under the carbody"
-            )
+            raise check.error(
+                "carbody.bogie_semi_spacing", self.bogie_semi_spacing,
+                f"less than half the carbody length, {self.length / 2!r} m", unit="m",
+                hint="the bogies must be under the carbody")
 
     @property
     def first_bending_frequency(self) -> float:
@@ -256,12 +253,12 @@ class Vehicle:
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
-            raise ParameterError(f"name = {describe(self.name)}: expected a non-empty string")
+            raise check.error("name", self.name, "a non-empty string")
         if self.bogie.semi_wheelbase >= self.carbody.bogie_semi_spacing:
-            raise ParameterError(
-                f"bogie.semi_wheelbase = {self.bogie.semi_wheelbase!r}: expected less than "
-                f"carbody.bogie_semi_spacing ({self.carbody.bogie_semi_spacing!r} m)"
-            )
+            raise check.error(
+                "bogie.semi_wheelbase", self.bogie.semi_wheelbase,
+                f"less than carbody.bogie_semi_spacing = {self.carbody.bogie_semi_spacing!r} m",
+                unit="m")
 
     def replace(self, **changes: float) -> Vehicle:
         """Return a copy with parameters changed, named ``section__key``.
@@ -276,9 +273,9 @@ class Vehicle:
             section, _, key = name.partition("__")
             valid = {f"{s}__{f.key}" for s, specs in SCHEMA.items() for f in specs}
             if name not in valid:
-                raise ParameterError(
-                    f"{name!r}: unknown vehicle parameter; expected one of {sorted(valid)}"
-                )
+                raise check.error("parameter", name,
+                                  "one of " + ", ".join(map(repr, sorted(valid))),
+                                  hint=f"{name!r}: unknown vehicle parameter")
             sections.setdefault(section, {})[key] = value
         new = self
         for section, values in sections.items():
@@ -326,49 +323,55 @@ class Vehicle:
 
 def _from_mapping(cls: type[Vehicle], data: Mapping[str, Any]) -> Vehicle:
     if not isinstance(data, Mapping):
-        raise ParameterError(f"expected a table of sections, got {describe(data)}")
+        raise check.error("vehicle", data, "a table of sections")
     allowed = {"name", *SCHEMA}
     for key in data:
         if key not in allowed:
-            raise ParameterError(
-                f"unknown key {key!r} at top level; expected one of {sorted(allowed)}"
-            )
+            raise check.error(str(key), data[key], "one of the top-level keys "
+                              + _listed(allowed), hint=f"unknown key {key!r} at top level")
     for key in ("name", *SCHEMA):
         if key not in data:
-            raise ParameterError(f"missing key {key!r}; expected {sorted(allowed)}")
+            what = "a string" if key == "name" else f"a [{key}] table"
+            raise check.error(key, check.MISSING, what)
     values: dict[str, dict[str, float]] = {}
     for section, specs in SCHEMA.items():
         table = data[section]
         if not isinstance(table, Mapping):
-            raise ParameterError(f"{section} = {describe(table)}: expected a [{section}] table")
+            raise check.error(section, table, f"a [{section}] table")
         known = {s.key for s in specs}
         for key in table:
             if key not in known:
-                raise ParameterError(
-                    f"unknown key {section}.{key}; expected one of {sorted(known)}"
-                )
+                raise check.error(f"{section}.{key}", table[key], f"one of the [{section}] keys "
+                                  + _listed(known), hint=f"unknown key {section}.{key}")
         optional = {k for pair in EITHER_OR.get(section, ()) for k in pair}
         for pair in EITHER_OR.get(section, ()):
             present = [k for k in pair if k in table]
             if len(present) != 1:
                 given = "both" if present else "neither"
-                raise ParameterError(
-                    f"{section}: {given} of {section}.{pair[0]} and {section}.{pair[1]} given; "
-                    "expected exactly one"
-                )
+                first = f"{section}.{pair[0]}"
+                unit = _spec(section, pair[0]).unit
+                raise check.error(
+                    first, table.get(pair[0], check.MISSING),
+                    f"exactly one of {first} and {section}.{pair[1]}", unit=unit,
+                    hint=f"{given} {'are' if present else 'is'} given")
         out: dict[str, float] = {}
         for spec in specs:
             field = f"{section}.{spec.key}"
             if spec.key not in table:
                 if spec.key in optional:
                     continue
-                raise ParameterError(f"missing key {field} [{spec.unit}]")
-            number = to_si(field, table[spec.key], spec.unit)
-            out[spec.key] = _check_value(field, number, spec.rule, spec.unit)
+                unit = check.unit_label(spec.unit)
+                raise check.error(field, check.MISSING, f"a value in {unit}" if unit else
+                                  "a pure number")
+            raw = table[spec.key]
+            number = to_si(field, raw, spec.unit)
+            # A number is checked as given (-1, not -1.0); a string as read in SI.
+            shown = raw if isinstance(raw, (int, float)) else number
+            out[spec.key] = _check_value(field, shown, spec.rule, spec.unit)
         values[section] = out
     name = data["name"]
     if not isinstance(name, str):
-        raise ParameterError(f"name = {describe(name)}: expected a string")
+        raise check.error("name", name, "a string")
     body = values["carbody"]
     if "first_bending_frequency" in body:
         body["bending_stiffness"] = beam.bending_stiffness_from_frequency(
@@ -384,6 +387,10 @@ def _from_mapping(cls: type[Vehicle], data: Mapping[str, Any]) -> Vehicle:
         secondary=Secondary(**values["secondary"]),
         primary=Primary(**values["primary"]),
     )
+
+
+def _listed(keys: set[str]) -> str:
+    return ", ".join(repr(k) for k in sorted(keys))
 
 
 def load_vehicle(path: str | Path) -> Vehicle:
@@ -421,7 +428,7 @@ PRESETS = ("coach",)
 def preset_text(name: str = "coach") -> str:
     """Return the commented TOML text of a built-in vehicle."""
     if name not in PRESETS:
-        raise ParameterError(f"preset = {name!r}: unknown; expected one of {list(PRESETS)}")
+        check.one_of("preset", name, PRESETS)
     return resources.files("railride").joinpath(f"data/{name}.toml").read_text(encoding="utf-8")
 
 

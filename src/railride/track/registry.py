@@ -20,7 +20,7 @@ import os
 from pathlib import Path
 from typing import Literal, get_args
 
-from railride.errors import ParameterError, describe
+from railride import validation as check
 from railride.track import constants as const
 from railride.track.spectra import FraSpectrum, OreB176Spectrum, TrackSpectrum, psd_to_railride
 from railride.track.table import read_track_spectrum_csv
@@ -121,10 +121,7 @@ def track_spectrum(spec: str | os.PathLike[str], *, extrapolate: bool = False) -
     .. [2] V. K. Garg and R. V. Dukkipati, Dynamics of Railway Vehicle Systems.
        Academic Press, 1984, ch. 5.
     """
-    if not isinstance(extrapolate, bool):
-        raise ParameterError(
-            f"extrapolate={describe(extrapolate)} is not a bool; expected True or False"
-        )
+    check.boolean("extrapolate", extrapolate)
     if isinstance(spec, str) and spec.strip().lower() in TRACK_NAMES:
         return _named_spectrum(spec.strip().lower())
     if isinstance(spec, os.PathLike) or (
@@ -137,8 +134,7 @@ def track_spectrum(spec: str | os.PathLike[str], *, extrapolate: bool = False) -
         )
     ):
         return read_track_spectrum_csv(spec, extrapolate=extrapolate)
-    raise ParameterError(
-        f"track spectrum {describe(spec)} is neither a known name nor a CSV path; expected "
-        "one of " + ", ".join(repr(n) for n in TRACK_NAMES) + " or a path to a .csv file"
-    )
-
+    raise check.error(
+        "track", spec, "a track spectrum name, one of " + ", ".join(repr(n) for n in TRACK_NAMES)
+        + ", or the path of a .csv file",
+        hint=f"track spectrum {spec!r} is neither a known name nor a CSV path")

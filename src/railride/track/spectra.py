@@ -45,7 +45,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import integrate
 
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride import validation as check
+from railride.errors import AccuracyWarning
 
 __all__ = [
     "DEFAULT_WAVELENGTH_BAND_M",
@@ -83,15 +84,6 @@ _TWO_PI = 2.0 * math.pi
 # The one place where PSD conventions and the spatial -> temporal change are converted
 
 
-def _check_option(value: object, field_name: str, options: tuple[str, ...]) -> str:
-    if not isinstance(value, str) or value not in options:
-        raise ParameterError(
-            f"{field_name}={describe(value)} is not valid; expected one of "
-            + ", ".join(repr(o) for o in options)
-        )
-    return value
-
-
 def _psd_factor(frequency_unit: FrequencyUnit, sidedness: Sidedness) -> float:
     """Return ``c`` such that ``S_railride(Omega) = c * P(x(Omega))``.
 
@@ -100,8 +92,8 @@ def _psd_factor(frequency_unit: FrequencyUnit, sidedness: Sidedness) -> float:
     ``dx = dOmega / j`` (``j = 1`` for rad/m, ``j = 2 pi`` for cycle/m), give
     ``c = pi * s / j``.
     """
-    _check_option(frequency_unit, "frequency_unit", FREQUENCY_UNITS)
-    _check_option(sidedness, "sidedness", SIDEDNESS_OPTIONS)
+    check.one_of("frequency_unit", frequency_unit, FREQUENCY_UNITS)
+    check.one_of("sidedness", sidedness, SIDEDNESS_OPTIONS)
     side = {"one-sided": 1.0, "two-sided": 2.0, "railride": 1.0 / math.pi}[sidedness]
     jacobian = 1.0 if frequency_unit == "rad/m" else _TWO_PI
     return math.pi * side / jacobian
@@ -181,7 +173,7 @@ def to_wavenumber_rad_m(frequency: ArrayLike, frequency_unit: FrequencyUnit) -> 
     numpy.ndarray
         Wavenumber ``Omega`` [rad/m].
     """
-    _check_option(frequency_unit, "frequency_unit", FREQUENCY_UNITS)
+    check.one_of("frequency_unit", frequency_unit, FREQUENCY_UNITS)
     values = _as_float_array(frequency, "frequency")
     return values * (_TWO_PI if frequency_unit == "cycle/m" else 1.0)
 
@@ -210,11 +202,10 @@ def spatial_to_temporal_psd(spatial_psd_value: ArrayLike, speed_m_s: float) -> N
     .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
     """
     if np.ndim(speed_m_s) == 0:
-        speed = _positive_float(speed_m_s, "speed_m_s")
+        speed: float | NDArray[np.float64] = check.positive_finite(
+            "speed_m_s", speed_m_s, "m/s", what="speed")
     else:
-        speed = _as_float_array(speed_m_s, "speed_m_s")
-        if not np.all(np.isfinite(speed)) or np.any(speed <= 0):
-            raise ParameterError(f"speed_m_s={describe(speed_m_s)}: expected speeds > 0 [m/s]")
+        speed = check.speeds_m_s("speed_m_s", speed_m_s)
     return _as_float_array(spatial_psd_value, "spatial_psd_value") / speed
 
 
@@ -222,40 +213,13 @@ def spatial_to_temporal_psd(spatial_psd_value: ArrayLike, speed_m_s: float) -> N
 
 
 def _as_float_array(value: ArrayLike, field_name: str) -> NDArray[np.float64]:
-    if isinstance(value, (str, bytes)):
-        raise ParameterError(f"{field_name}={describe(value)} is not numeric; expected numbers")
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(
-            f"{field_name}={describe(value)} is not numeric; expected numbers"
-        ) from exc
-    if np.isnan(array).any():
-        raise ParameterError(f"{field_name}={describe(value)} contains NaN; expected numbers")
-    return array
-
-
-def _positive_float(value: object, field_name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ParameterError(
-            f"{field_name}={describe(value)} is not a number; expected a float > 0"
-        )
-    number = float(value)
-    if not (math.isfinite(number) and number > 0.0):
-        raise ParameterError(
-            f"{field_name}={describe(value)} is invalid; expected a finite value > 0"
-        )
-    return number
+    """Numbers of any shape, NaN refused, ±inf allowed (an open bin edge)."""
+    return check.number_array(field_name, value, allow_infinite=True)
 
 
 def _wavenumbers(value: ArrayLike, field_name: str) -> NDArray[np.float64]:
-    array = _as_float_array(value, field_name)
-    if (array < 0.0).any():
-        raise ParameterError(
-            f"{field_name} contains negative values (min {float(array.min())!r}); expected "
-            "wavenumbers >= 0 [rad/m] (S is even, give |Omega|)"
-        )
-    return array
+    return check.number_array(field_name, value, "rad/m", allow_infinite=True, minimum=0.0,
+                              what="wavenumbers", hint="S is even: give |Omega|")
 
 
 def wavelength_band_to_wavenumbers(
@@ -276,18 +240,13 @@ def wavelength_band_to_wavenumbers(
     tuple of float
         ``(Omega_lo, Omega_hi)`` [rad/m].
     """
+    expected = "a pair (shortest, longest) of wavelengths in m, 0 <= shortest < longest"
     try:
         lmin, lmax = (float(v) for v in wavelength_band_m)  # type: ignore[union-attr]
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(
-            f"{field_name}={describe(wavelength_band_m)} is invalid; expected a pair "
-            "(shortest, longest) wavelength [m]"
-        ) from exc
+    except (TypeError, ValueError, OverflowError):
+        raise check.error(field_name, wavelength_band_m, expected) from None
     if math.isnan(lmin) or math.isnan(lmax) or not (0.0 <= lmin < lmax):
-        raise ParameterError(
-            f"{field_name}={describe(wavelength_band_m)} is invalid; expected "
-            "0 <= shortest < longest wavelength [m]"
-        )
+        raise check.error(field_name, wavelength_band_m, expected)
     omega_lo = 0.0 if math.isinf(lmax) else _TWO_PI / lmax
     omega_hi = math.inf if lmin == 0.0 else _TWO_PI / lmin
     return omega_lo, omega_hi
@@ -357,8 +316,9 @@ class TrackSpectrum:
         numpy.ndarray
             ``G(omega)``, variance = (1/pi) int_0^inf G domega [m^2/(rad/s)].
         """
-        speed = _positive_float(speed_m_s, "speed_m_s")
-        omega = _wavenumbers(omega_rad_s, "omega_rad_s")
+        speed = check.positive_finite("speed_m_s", speed_m_s, "m/s", what="speed")
+        omega = check.number_array("omega_rad_s", omega_rad_s, "rad/s", allow_infinite=True,
+                                   minimum=0.0, what="angular frequencies")
         return spatial_to_temporal_psd(self.spatial_psd(omega / speed), speed)
 
     def band_variance(
@@ -385,15 +345,16 @@ class TrackSpectrum:
         hi = _wavenumbers(wavenumber_hi_rad_m, "wavenumber_hi_rad_m")
         try:
             lo, hi = np.broadcast_arrays(lo, hi)
-        except ValueError as exc:
-            raise ParameterError(
-                f"wavenumber_lo_rad_m (shape {lo.shape}) and wavenumber_hi_rad_m (shape "
-                f"{hi.shape}) do not broadcast; expected matching shapes"
-            ) from exc
+        except ValueError:
+            raise check.error("wavenumber_hi_rad_m", hi,
+                              f"an array that broadcasts with wavenumber_lo_rad_m {lo.shape}",
+                              hint=f"its shape is {hi.shape}") from None
         if (hi < lo).any():
-            raise ParameterError(
-                "wavenumber_hi_rad_m < wavenumber_lo_rad_m in some bins; expected lo <= hi"
-            )
+            index = tuple(int(i) for i in np.argwhere(hi < lo)[0])
+            raise check.error("wavenumber_hi_rad_m", hi[index].item(),
+                              "upper bin edges >= the lower ones (wavenumber_lo_rad_m)",
+                              unit="rad/m", index=index,
+                              hint=f"the lower edge is {lo[index].item()!r} rad/m")
         edges = np.concatenate([lo.ravel(), hi.ravel()])
         self._check_range(edges[np.isfinite(edges)])
         if np.isinf(hi).any():
@@ -535,20 +496,16 @@ class TabulatedSpectrum(TrackSpectrum):
     extrapolate: bool = False
 
     def __post_init__(self) -> None:
-        x = np.asarray(self.wavenumber_table_rad_m, dtype=np.float64)
-        y = np.asarray(self.psd_table_m2_rad_m, dtype=np.float64)
-        if x.ndim != 1 or x.shape != y.shape or x.size < 2:
-            raise ParameterError(
-                f"table of {self.name!r}: wavenumbers shape {x.shape} and PSD shape "
-                f"{y.shape}; expected two 1-D arrays of equal length >= 2"
-            )
-        if not (np.isfinite(x).all() and (x > 0).all() and (np.diff(x) > 0).all()):
-            raise ParameterError(
-                f"table of {self.name!r}: wavenumbers must be finite, > 0 and strictly "
-                "increasing [rad/m]"
-            )
-        if not (np.isfinite(y).all() and (y > 0).all()):
-            raise ParameterError(f"table of {self.name!r}: PSD values must be finite and > 0")
+        x = check.finite_array("wavenumber_table_rad_m", self.wavenumber_table_rad_m, "rad/m",
+                               minimum=0.0, strict=True, ndim=1, min_size=2, increasing=True,
+                               what="wavenumbers")
+        y = check.finite_array("psd_table_m2_rad_m", self.psd_table_m2_rad_m, "m^2/(rad/m)",
+                               minimum=0.0, strict=True, ndim=1, min_size=2, what="PSD values")
+        if x.shape != y.shape:
+            raise check.error("psd_table_m2_rad_m", self.psd_table_m2_rad_m,
+                              f"as many PSD values as wavenumbers ({x.size})",
+                              hint=f"got {y.size}")
+        x, y = x.copy(), y.copy()
         x.setflags(write=False)
         y.setflags(write=False)
         object.__setattr__(self, "wavenumber_table_rad_m", x)
@@ -566,12 +523,12 @@ class TabulatedSpectrum(TrackSpectrum):
         tol = 1e-12
         outside = (omega < lo * (1 - tol)) | (omega > hi * (1 + tol))
         if outside.any():
-            bad = float(omega[outside][0])
-            raise ParameterError(
-                f"track spectrum {self.name!r} has no data at wavenumber {bad!r} rad/m; "
-                f"expected {lo:.6g} <= wavenumber <= {hi:.6g} rad/m (the table's range), or "
-                "load it with extrapolate=True"
-            )
+            raise check.error(
+                "wavenumber", float(omega[outside][0]),
+                f"{lo:.6g} <= wavenumber <= {hi:.6g} rad/m, the range of the table of track "
+                f"spectrum {self.name!r}", unit="rad/m",
+                hint="the table has no data there; load it with extrapolate=True to continue "
+                "its end segments")
 
     def _segment_index(self, omega: NDArray[np.float64]) -> NDArray[np.intp]:
         x = self.wavenumber_table_rad_m
@@ -639,10 +596,7 @@ def track_variance(
     ----------
     .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
     """
-    if not isinstance(spectrum, TrackSpectrum):
-        raise ParameterError(
-            f"spectrum={describe(spectrum)} is not a TrackSpectrum; expected the result of "
-            "track_spectrum()"
-        )
+    check.instance_of("spectrum", spectrum, TrackSpectrum,
+                      "a TrackSpectrum, e.g. the result of track_spectrum()")
     lo, hi = wavelength_band_to_wavenumbers(wavelength_band_m)
     return float(spectrum.band_variance(np.array(lo), np.array(hi)))

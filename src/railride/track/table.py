@@ -13,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from railride.errors import DataFileError, ParameterError, describe
+from railride import validation as check
+from railride.errors import DataFileError
 from railride.track import constants as const
 from railride.track.spectra import (
     FrequencyUnit,
@@ -50,31 +51,25 @@ def _read_header(path: Path, line_no: int, line: str) -> tuple[FrequencyUnit, Fr
     cells = _SPLIT_RE.split(line.strip())
     example = "e.g. 'wavenumber [rad/m], psd [m^2/(rad/m)]'"
     if len(cells) != 2:
-        raise DataFileError(
-            f"{path}: line {line_no}: header {line.strip()!r} has {len(cells)} column(s); "
-            f"expected 2 columns naming their units, {example}"
-        )
+        raise check.error(f"{path}: line {line_no} (header)", line.strip(),
+                          f"2 columns naming their units, {example}",
+                          hint=f"it has {len(cells)} column(s)", kind=DataFileError)
     units = []
     for column, cell in enumerate(cells, start=1):
         match = _HEADER_CELL_RE.match(cell)
         if match is None:
-            raise DataFileError(
-                f"{path}: line {line_no}, column {column}: header cell {cell!r} names no "
-                f"unit in square brackets; expected {example}"
-            )
+            raise check.error(f"{path}: line {line_no}, column {column} (header)", cell,
+                              f"a column name with its unit in square brackets, {example}",
+                              kind=DataFileError)
         units.append(_normalise_unit(match["unit"]))
     freq_unit = _FREQ_UNITS.get(units[0])
     if freq_unit is None:
-        raise DataFileError(
-            f"{path}: line {line_no}, column 1: unknown spatial-frequency unit "
-            f"{units[0]!r}; expected one of {_VALID_FREQ}"
-        )
+        raise check.error(f"{path}: line {line_no}, column 1 (spatial-frequency unit)",
+                          units[0], f"one of {_VALID_FREQ}", kind=DataFileError)
     psd_match = _PSD_UNIT_RE.match(units[1])
     if psd_match is None:
-        raise DataFileError(
-            f"{path}: line {line_no}, column 2: unknown PSD unit {units[1]!r}; expected one "
-            f"of {_VALID_PSD}"
-        )
+        raise check.error(f"{path}: line {line_no}, column 2 (PSD unit)", units[1],
+                          f"one of {_VALID_PSD}", kind=DataFileError)
     return freq_unit, _FREQ_UNITS[psd_match["freq"]], _LENGTH2_UNITS[psd_match["len"]]
 
 
@@ -116,19 +111,16 @@ def read_track_spectrum_csv(
         cells, unsorted or duplicate frequencies, fewer than 2 rows. The message names
         the file, the line and column, the value and what was expected.
     """
-    if not isinstance(extrapolate, bool):
-        raise ParameterError(
-            f"extrapolate={describe(extrapolate)} is not a bool; expected True or False"
-        )
+    check.boolean("extrapolate", extrapolate)
     file = Path(path)
     if not file.is_file():
-        raise DataFileError(f"{file}: track spectrum file does not exist; expected a CSV file")
+        raise check.error(str(file), check.MISSING, "an existing CSV file of a track spectrum",
+                          hint="the file does not exist", kind=DataFileError)
     try:
         text = file.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:
-        raise DataFileError(
-            f"{file}: cannot be read as UTF-8 text ({exc}); expected a CSV file"
-        ) from exc
+        raise check.error(str(file), "(unreadable)", "a CSV file of UTF-8 text",
+                          hint=str(exc), kind=DataFileError) from exc
 
     header: tuple[FrequencyUnit, FrequencyUnit, float] | None = None
     freq: list[float] = []
@@ -143,43 +135,37 @@ def read_track_spectrum_csv(
             continue
         cells = _SPLIT_RE.split(line)
         if len(cells) != 2:
-            raise DataFileError(
-                f"{file}: line {line_no}: {len(cells)} cell(s) in {line!r}; expected 2 "
-                "(spatial frequency, PSD)"
-            )
+            raise check.error(f"{file}: line {line_no}", line,
+                              "2 cells (spatial frequency, PSD)",
+                              hint=f"it has {len(cells)} cell(s)", kind=DataFileError)
         values = []
         for column, cell in enumerate(cells, start=1):
-            what = "spatial frequency" if column == 1 else "PSD"
+            place = (f"{file}: line {line_no}, column {column} "
+                     f"({'spatial frequency' if column == 1 else 'PSD'})")
             try:
                 value = float(cell)
             except ValueError:
-                raise DataFileError(
-                    f"{file}: line {line_no}, column {column} ({what}): {cell!r} is not a "
-                    "number; expected a finite number > 0"
-                ) from None
+                raise check.error(place, cell, "a finite number > 0",
+                                  hint="it is not a number", kind=DataFileError) from None
             if not (math.isfinite(value) and value > 0.0):
-                raise DataFileError(
-                    f"{file}: line {line_no}, column {column} ({what}): {cell!r} is not "
-                    "allowed; expected a finite number > 0"
-                )
+                raise check.error(place, cell, "a finite number > 0", kind=DataFileError)
             values.append(value)
         if freq and values[0] <= freq[-1]:
-            kind = "duplicates" if values[0] == freq[-1] else "is below"
-            raise DataFileError(
-                f"{file}: line {line_no}, column 1 (spatial frequency): {cells[0]!r} {kind} "
-                f"the previous value {freq[-1]!r} (line {previous_line}); expected strictly "
-                "increasing frequencies"
-            )
+            relation = "duplicates" if values[0] == freq[-1] else "is below"
+            raise check.error(
+                f"{file}: line {line_no}, column 1 (spatial frequency)", cells[0],
+                "strictly increasing frequencies",
+                hint=f"it {relation} the previous value {freq[-1]!r} (line {previous_line})",
+                kind=DataFileError)
         freq.append(values[0])
         psd.append(values[1])
         previous_line = line_no
     if header is None:
-        raise DataFileError(
-            f"{file}: no header line; expected a header naming the units in square "
-            "brackets, e.g. 'wavenumber [rad/m], psd [m^2/(rad/m)]'"
-        )
+        raise check.error(
+            f"{file}: header line", check.MISSING, "a header naming the units in square "
+            "brackets, e.g. 'wavenumber [rad/m], psd [m^2/(rad/m)]'", kind=DataFileError)
     if len(freq) < 2:
-        raise DataFileError(f"{file}: {len(freq)} data row(s); expected at least 2")
+        raise check.error(f"{file}: data rows", len(freq), "at least 2", kind=DataFileError)
     freq_unit, psd_per, length2 = header
     wavenumber = to_wavenumber_rad_m(np.array(freq), freq_unit)
     spatial = psd_to_railride(
