@@ -1,10 +1,20 @@
 """Exceptions raised by railride.
 
 Every exception subclasses a built-in so that callers may catch either, and every
-message names the offending field, the value received and what was expected.
+message names the offending field, the value received and what was expected, in the
+grammar of :mod:`railride.validation` (which builds them).
 """
 
 from __future__ import annotations
+
+__all__ = [
+    "AccuracyWarning",
+    "DataFileError",
+    "ParameterError",
+    "RailrideError",
+    "VehicleFileError",
+    "describe",
+]
 
 
 class RailrideError(Exception):

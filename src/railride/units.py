@@ -166,6 +166,9 @@ class _UnitParser:
                 unit = self.ureg.Unit(token[1])
             except (pint.UndefinedUnitError, AttributeError, ValueError, TypeError):
                 raise _UnitSyntaxError(f"{token[1]!r} is not a unit pint knows") from None
+        elif token[0] == "power":
+            raise _UnitSyntaxError(f"a power (^{token[1]}) must follow a unit name; "
+                                   "arithmetic is not read")
         else:
             raise _UnitSyntaxError(f"unexpected {token[1]!r} in the unit")
         if (power := self.peek()) is not None and power[0] == "power":
@@ -273,6 +276,9 @@ def _convert(field: str, text: str, number: float, unit: pint.Unit, si_unit: str
     except (pint.PintError, OverflowError, ArithmeticError, TypeError, ValueError) as exc:
         raise error(field, text, f"a quantity convertible to {label or 'a pure number'}",
                     hint=f"pint cannot convert it ({type(exc).__name__})") from None
+    if quantity.dimensionality != ureg.Quantity(1.0, target).dimensionality:
+        raise error(field, text, f"a quantity convertible to {label or 'a pure number'}",
+                    hint=f"it has units of {unit:~P} ({quantity.dimensionality})")
     what = "an angle" if given else "no angle"
     raise error(field, text, f"a quantity convertible to {label or 'a pure number'}",
                 hint=f"it has units of {unit:~P}, with {what} (radian^{given:g}), "
