@@ -135,6 +135,7 @@ def test_any_value_gives_a_float_or_a_parameter_error(value):
     ("1 (((((m)))))", "m", "more than 4 nested parentheses"),
     ("1 m^123", "m", "more than 2 digits"),
     ("1 kilogrammes", "kg", "'kilogrammes' is not a unit pint knows"),
+    ("١٢ kg", "kg", "expected a number with an optional unit convertible to kg"),
     ("three hundred", "N/m", "expected a number with an optional unit convertible to N/m"),
 ])
 def test_refused_strings_name_field_value_and_expectation(text, si_unit, hint):

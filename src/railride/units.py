@@ -17,8 +17,10 @@ characters)::
     factor   := (name | "(" term ")") [power]
     power    := ("^" | "**") [sign] 1-2 digits | superscript digits, e.g. ² or ⁻²
 
-``name`` is one pint unit name, with or without an SI prefix (``kg``, ``t``, ``kN``,
-``MN``, ``Hz``, ``rpm``, ``minute``, ``%``). Accepted: ``"300 kN/m"``, ``"15 kN*s/m"``,
+Operators are read left to right, as pint reads them: ``"N/m s"`` is N s/m; write
+``"N/(m s)"`` for the other. ``digits`` are ASCII digits. ``name`` is one pint unit name,
+with or without an SI prefix (``kg``, ``t``, ``kN``, ``MN``, ``Hz``, ``rpm``,
+``minute``, ``%``). Accepted: ``"300 kN/m"``, ``"15 kN*s/m"``,
 ``"15 N/(m/s)"``, ``"1.97e6 kg m^2"``, ``"9.81 m s⁻²"``, ``"34 t"``. Refused: decimal
 commas (``"1,5 t"``), thousands separators (``"34 000 kg"``, ``"34.000,5 kg"``), lists
 (``"300 kN/m, 2"``), arithmetic (``"9**9**9 kg"``, ``"2*3 kg"``), ``inf`` and ``nan``.
@@ -69,13 +71,14 @@ MAX_QUANTITY_LENGTH = 200
 """Longest quantity string read; checked before any parsing [characters]."""
 
 _MAX_DEPTH = 4  # nested parentheses in a unit
-_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
+_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 _TOKEN = re.compile(
     r"(?P<name>[A-Za-zµμΩÅ°%_][A-Za-z0-9µμΩÅ°_]*)"
     r"|(?P<power>(?:\^|\*\*)[+-]?\d+)"
     r"|(?P<super>⁻?[⁰¹²³⁴⁵⁶⁷⁸⁹]+)"
     r"|(?P<op>[*·/()])"
-    r"|(?P<space>\s+)"
+    r"|(?P<space>\s+)",
+    re.ASCII,
 )
 _SUPERSCRIPTS = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
 _LEADING_DIGITS = re.compile(r"([+-]?\d(?:[\d ,.'’_\u00a0\u202f]*\d)?)(.*)", re.DOTALL)
