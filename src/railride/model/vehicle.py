@@ -5,11 +5,7 @@ A vehicle is described by four groups of parameters that mirror the TOML schema:
 longitudinal links) and ``[primary]`` (per axle: two springs). Per-side values are given,
 as in Dumitriu [1] §2: one secondary spring is kzc, one longitudinal link kxc, one primary
 spring kzb. Internally every value is SI; files may give strings with units
-(``"300 kN/m"``), read strictly (a number and a unit, no arithmetic or separators) by
-:func:`railride.units.to_si` and checked for dimension; an angular frequency (``"62.83
-rad/s"``, ``"600 rpm"``) given for a frequency in Hz is converted with 2π rad per cycle.
-Values are checked with :mod:`railride.validation`, whose message grammar every error
-follows.
+(``"300 kN/m"``), converted by :func:`railride.units.to_si` and checked for dimension.
 
 The carbody's bending is given either by its stiffness EI or by its first bending
 frequency, and its structural damping either by µI or by the damping ratio of the first
