@@ -9,6 +9,7 @@ from numpy.testing import assert_allclose
 
 from railride.comfort import constants as cc
 from railride.errors import ParameterError
+from railride.frequency.geometric_filter import geometric_filter
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import carbody_response, partial_response
 from railride.model.vehicle import preset
@@ -42,7 +43,8 @@ def comfort_result():
 def test_geometric_filter_plots_the_closed_forms(given):
     coach = preset()
     ax_in = new_axes() if given else None
-    ax = plotting.plot_geometric_filter(coach, V, F, ax=ax_in)
+    hf = geometric_filter(F, V, coach.carbody.bogie_semi_spacing, coach.bogie.semi_wheelbase)
+    ax = plotting.plot_geometric_filter(hf, ax=ax_in)
     assert isinstance(ax, Axes) and (ax is ax_in or not given)
     got = lines(ax)
     assert set(got) == {"hf1_sym", "hf2_sym", "hf1_anti", "hf2_anti"}
@@ -63,12 +65,13 @@ def test_geometric_filter_plots_the_closed_forms(given):
 def test_partial_responses_are_the_library_values(given):
     coach = preset()
     ax_in = new_axes() if given else None
-    ax = plotting.plot_partial_responses(coach, F, ax=ax_in)
+    solved = partial_response(coach, F)
+    ax = plotting.plot_partial_responses(solved, ax=ax_in)
     assert isinstance(ax, Axes) and (ax is ax_in or not given)
     partials = partial_response(coach, F).reference_partials()
     got = lines(ax)
     assert len(got) == 6
-    for gid, *_ in plotting.PARTIAL_RESPONSE_CURVES:
+    for gid, *_ in plotting.partial_response_curves(solved):
         assert_allclose(got[gid].get_ydata(), np.abs(getattr(partials, gid)), rtol=RTOL)
     # statics: a unit bounce input lifts the whole car by 1 (eqs 49, 57 at f = 0)
     assert_allclose(got["centre_sym_bounce"].get_ydata()[0], 1.0, rtol=1e-9)
@@ -81,7 +84,7 @@ def test_response_functions_at_several_speeds(given):
     coach = preset()
     speeds = np.array([80.0, 160.0, 250.0]) / 3.6
     axes_in = list(Figure().subplots(1, 3)) if given else None
-    fig = plotting.plot_response_functions(coach, speeds, F, axes=axes_in)
+    fig = plotting.plot_response_functions(carbody_response(coach, F, speeds), axes=axes_in)
     assert isinstance(fig, Figure)
     panels = fig.axes
     assert len(panels) == 3 and (not given or panels == axes_in)
@@ -99,10 +102,11 @@ def test_response_functions_at_several_speeds(given):
 def test_acceleration_psd_at_three_points(given):
     coach = preset()
     ax_in = new_axes() if given else None
-    ax = plotting.plot_acceleration_psd(coach, V, "ore-b176-high", F, ax=ax_in)
+    spectrum = track_spectrum("ore-b176-high")
+    spectra = acceleration_psd(carbody_response(coach, F, V), spectrum)
+    ax = plotting.plot_acceleration_psd(spectra, ax=ax_in)
     assert isinstance(ax, Axes) and (ax is ax_in or not given)
     got = lines(ax)
-    spectrum = track_spectrum("ore-b176-high")
     r = carbody_response(coach, F, V)
     # independent of railride.frequency.psd: Gf = 2·ω⁴|H|²·S(ω/V)/V (eqs 64, 67; one-sided per Hz)
     omega = 2 * np.pi * F
@@ -155,29 +159,74 @@ def test_sperling_vs_speed(given, comfort_result):
 
 def test_bad_inputs_are_parameter_errors(comfort_result):
     coach = preset()
-    with pytest.raises(ParameterError, match="vehicle = 'coach': expected a railride Vehicle"):
+    hf = geometric_filter(F, V, coach.carbody.bogie_semi_spacing, coach.bogie.semi_wheelbase)
+    with pytest.raises(ParameterError, match="partial = 'coach': expected a PartialResponse"):
         plotting.plot_partial_responses("coach")
     with pytest.raises(ParameterError, match="ax = 3: expected a matplotlib Axes"):
-        plotting.plot_geometric_filter(coach, V, ax=3)
-    with pytest.raises(ParameterError, match="speed_m_s = -1.0 m/s: expected a positive"):
-        plotting.plot_acceleration_psd(coach, -1.0, "ore-b176-high")
+        plotting.plot_geometric_filter(hf, ax=3)
+    with pytest.raises(ParameterError, match="speed = -1.0 m/s: expected a positive"):
+        acceleration_psd(carbody_response(coach, F, -1.0), track_spectrum("ore-b176-high"))
+    two = geometric_filter(F, [40.0, 50.0], 9.5, 1.28)
     with pytest.raises(ParameterError, match="expected one speed"):
-        plotting.plot_geometric_filter(coach, [40.0, 50.0])
+        plotting.plot_geometric_filter(two)
+    spectra = acceleration_psd(carbody_response(coach, F, [40.0, 50.0]),
+                               track_spectrum("ore-b176-high"))
+    with pytest.raises(ParameterError, match="expected one speed"):
+        plotting.plot_acceleration_psd(spectra)
+    with pytest.raises(ParameterError, match="scale = 'loglog': expected 'linear' or 'log'"):
+        plotting.plot_acceleration_psd(spectra, scale="loglog")
     with pytest.raises(ParameterError, match="expected 3 matplotlib Axes"):
-        plotting.plot_response_functions(coach, [V], axes=[new_axes()])
+        plotting.plot_response_functions(carbody_response(coach, F, [V]), axes=[new_axes()])
     with pytest.raises(ParameterError, match="expected a RideComfort"):
         plotting.plot_sperling_vs_speed({"wz": 1})
+    with pytest.raises(ParameterError, match="partial = Vehicle.*expected a PartialResponse"):
+        plotting.plot_partial_responses(coach)  # a vehicle is not a result
     with pytest.raises(ParameterError, match="strictly increasing"):
-        plotting.plot_partial_responses(coach, [2.0, 1.0])
+        partial_response(coach, [2.0, 1.0])
 
 
-def test_a_solved_partial_response_is_reused_without_a_new_grid():
+def test_log_psd_option_spans_only_decades_with_data():
     coach = preset()
-    f = np.linspace(0.0, 20.0, 401)
-    solved = partial_response(coach, f)
-    from_vehicle = plotting.plot_acceleration_psd(coach, 160 / 3.6, "ore-b176-high", f)
-    from_solved = plotting.plot_acceleration_psd(solved, 160 / 3.6, "ore-b176-high")
-    for a, b in zip(from_vehicle.get_lines(), from_solved.get_lines(), strict=True):
-        assert_allclose(b.get_ydata(), a.get_ydata(), rtol=1e-14)
-    with pytest.raises(ParameterError, match="frequency_hz: not allowed with a PartialResponse"):
-        plotting.plot_partial_responses(solved, f)
+    spectra = acceleration_psd(carbody_response(coach, F, V), track_spectrum("ore-b176-high"))
+    ax = plotting.plot_acceleration_psd(spectra, scale="log")
+    assert ax.get_yscale() == "log" and ax.get_xscale() == "log"
+    assert_allclose(lines(ax)["centre"].get_ydata(), spectra.acceleration_psd_m2_s4_hz[0],
+                    rtol=RTOL)
+    assert_no_empty_decade(ax)
+
+
+def assert_no_empty_decade(ax):
+    """Every decade of a log ordinate holds plotted data within the x range."""
+    lo_x, hi_x = ax.get_xlim()
+    lo, hi = ax.get_ylim()
+    values = []
+    for line in ax.get_lines():
+        x, y = np.asarray(line.get_xdata(), float), np.abs(np.asarray(line.get_ydata(), float))
+        keep = (x >= lo_x) & (x <= hi_x) & np.isfinite(y) & (y > 0)
+        values.append(y[keep])
+    data = np.concatenate(values)
+    assert data.size
+    assert np.log10(hi) - np.log10(data.max()) < 1.0, (hi, data.max())
+    assert np.log10(max(data.min(), lo)) - np.log10(lo) < 1.0, (lo, data.min())
+
+
+def test_partial_response_curves_follow_the_result_fields(monkeypatch):
+    """A model whose ReferencePartials has another field gets another curve, no code change."""
+    import dataclasses
+
+    solved = partial_response(preset(), F)
+    partials = solved.reference_partials()
+    extra = dataclasses.make_dataclass(
+        "MorePartials", [(f.name, np.ndarray) for f in dataclasses.fields(partials)]
+        + [("bogie_sym_bending3", np.ndarray)])
+    more = extra(**{f.name: getattr(partials, f.name) for f in dataclasses.fields(partials)},
+                 bogie_sym_bending3=partials.bogie_sym_bounce * 0.5)
+    monkeypatch.setattr(type(solved), "reference_partials", lambda self: more)
+    curves = plotting.partial_response_curves(solved)
+    assert [c[0] for c in curves][-1] == "bogie_sym_bending3"
+    labels = {c[0]: c[2] for c in curves}
+    assert labels["bogie_anti_pitch"] == "|Hcbη2⁻|  bogie, antisym. pitch input (eq 60)"
+    assert "bending3 input" in labels["bogie_sym_bending3"]
+    ax = plotting.plot_partial_responses(solved)
+    assert_allclose(lines(ax)["bogie_sym_bending3"].get_ydata(),
+                    np.abs(partials.bogie_sym_bounce) * 0.5, rtol=RTOL)

@@ -14,6 +14,7 @@ from numpy.testing import assert_allclose
 
 from railride.cli import main
 from railride.cli.reporting import parse_speeds
+from railride.comfort import constants as cc
 from railride.errors import ParameterError
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import carbody_response, partial_response
@@ -21,7 +22,7 @@ from railride.model.modal import modal_analysis
 from railride.model.vehicle import preset
 from railride.pipeline.ride import ride_comfort
 from railride.report import build as report_module
-from railride.report.build import MARKER_NAME, long_wave_limits, write_report
+from railride.report.build import MARKER_NAME, compute_report, long_wave_limits, write_report
 from railride.track.registry import track_spectrum
 
 SPEEDS = np.array([60.0, 120.0, 200.0]) / 3.6  # a short sweep keeps the tests quick
@@ -243,7 +244,8 @@ def test_a_failure_leaves_no_half_written_index(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="disk full"):
         write_report(preset(), folder, speeds_m_s=SPEEDS[:1])
     assert not (folder / "index.html").exists()
-    assert not [p for p in folder.iterdir() if p.name.endswith(".part")]
+    assert not folder.exists()  # no folder holding only a marker
+    assert list(tmp_path.iterdir()) == []  # and no hidden staging folder or .part file
 
 
 def test_default_folder_and_speed_parsing(tmp_path, monkeypatch, capsys):
@@ -279,3 +281,124 @@ def test_files_are_readable_like_any_new_file(written):
     mask = os.umask(0)
     os.umask(mask)
     assert (written.path_index.stat().st_mode & 0o777) == (0o666 & ~mask)
+
+
+@pytest.fixture(scope="module")
+def computed():
+    return compute_report(preset(), speeds_m_s=SPEEDS)
+
+
+def test_the_same_input_gives_the_same_bytes_in_every_file(computed):
+    again = compute_report(preset(), speeds_m_s=SPEEDS)
+    first, second = computed.files(), again.files()
+    assert sorted(first) == sorted(second) == sorted(computed.file_names())
+    for name in first:
+        assert first[name] == second[name], name
+    svg = first["comfort_vs_speed.svg"].decode("utf-8")
+    assert "<dc:date>" not in svg and 'id="' in svg
+
+
+def test_compute_writes_nothing_and_write_writes_the_files(computed, tmp_path):
+    assert list(tmp_path.iterdir()) == []
+    result = computed.write(tmp_path / "rep")
+    files = computed.files()
+    for name, data in files.items():
+        assert (tmp_path / "rep" / name).read_bytes() == data, name
+    assert result.path_index == tmp_path / "rep" / "index.html"
+    assert [f.name for f in result.figures] == [f.spec.name for f in computed.figures]
+
+
+def test_every_figure_plots_the_arrays_its_csv_holds(computed):
+    for figure in computed.figures:
+        table = dict(zip(figure.table.header, figure.table.columns, strict=True))
+        drawn = figure.draw()
+        n_lines = 0
+        for ax in drawn.axes:
+            for line in ax.get_lines():
+                y = np.asarray(line.get_ydata(), dtype=float)
+                matches = [k for k, v in table.items()
+                           if len(v) == len(y) and np.array_equal(np.asarray(v, float), y,
+                                                                  equal_nan=True)]
+                assert matches, (figure.spec.name, line.get_gid())
+                n_lines += 1
+        assert n_lines >= len(table) - 2, figure.spec.name  # every data column is drawn
+
+
+def _overlap(a, b):
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def test_legends_cover_no_axes_and_stay_in_the_figure(computed):
+    for figure in computed.figures:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        fig = figure.draw()
+        canvas = FigureCanvasAgg(fig)
+        canvas.draw()
+        renderer = canvas.get_renderer()
+        page = fig.bbox
+        for ax in fig.axes:
+            legend = ax.get_legend()
+            if legend is None:
+                continue
+            box = legend.get_window_extent(renderer)
+            assert page.x0 - 1 <= box.x0 and box.x1 <= page.x1 + 1, figure.spec.name
+            assert page.y0 - 1 <= box.y0 and box.y1 <= page.y1 + 1, figure.spec.name
+            for other in fig.axes:
+                assert not _overlap(box, other.get_window_extent(renderer)), figure.spec.name
+
+
+def test_log_axes_show_no_empty_decade(computed):
+    from test_plotting import assert_no_empty_decade
+
+    logs = [ax for f in computed.figures for ax in f.draw().axes if ax.get_yscale() == "log"]
+    assert len(logs) >= 5  # partial responses, 3 response panels, the log PSD
+    for ax in logs:
+        assert ax.get_xscale() == "log"  # resonances readable: log frequency axis
+        assert_no_empty_decade(ax)
+
+
+def test_a_one_speed_report_draws_every_series_it_lists():
+    one = compute_report(preset(), speeds_m_s=SPEEDS[1:2])
+    for figure in one.figures:
+        for ax in figure.draw().axes:
+            legend = ax.get_legend()
+            if legend is None:
+                continue
+            labelled = {line.get_label(): line for line in ax.get_lines()}
+            for text in legend.get_texts():
+                line = labelled[text.get_text()]
+                finite = np.isfinite(np.asarray(line.get_ydata(), dtype=float)).sum()
+                assert finite >= 1, text.get_text()
+                assert finite >= 2 or line.get_marker() not in ("None", None, ""), \
+                    (figure.spec.name, text.get_text())
+
+
+def test_sperling_figure_draws_the_scale_as_bands_with_its_source(computed):
+    figure = next(f for f in computed.figures if f.spec.name == "sperling_vs_speed")
+    ax = figure.draw().axes[0]
+    texts = {t.get_text() for t in ax.texts}
+    assert "just noticeable" in texts and "clearly noticeable" in texts
+    bottom, top = ax.get_ylim()
+    edges = sorted({p.get_y() for p in ax.patches} | {p.get_y() + p.get_height()
+                                                      for p in ax.patches})
+    expected = sorted({bottom, top} | {b for b in (0.0, *cc.SPERLING_SCALE_LOWER_BOUNDS)
+                                       if bottom < b < top})
+    assert len(expected) >= 3  # at least two bands for the coach
+    assert_allclose(edges, expected, rtol=1e-12)
+    assert "Sperling & Betzhold (1956)" in ax.get_title()
+    assert "Sperling and C. Betzhold" in computed.files()["index.html"].decode("utf-8")
+
+
+def test_comfort_table_has_consistent_significant_figures(computed):
+    from railride.report.tables import comfort_page_table, significant
+
+    assert [significant(v) for v in (0.1, 0.0547, 1.0, 0.9996, 12.34, 0.0)] == \
+        ["0.100", "0.0547", "1.00", "1.00", "12.3", "0"]
+    text = comfort_page_table(computed.comfort)
+    cells = re.findall(r'<td class="num[^"]*"(?: title="[^"]*")?>([^<]*)</td>', text)
+    numbers = [c for i, c in enumerate(cells) if i % 13 != 0]  # skip the speed column
+    assert numbers
+    for cell in numbers:
+        digits = cell.replace(".", "").lstrip("0")
+        assert len(digits) == 3 or cell == "0", cell

@@ -70,6 +70,14 @@ def test_report_renders_from_disk_in_chromium(tmp_path, browser):
     severe = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert severe == []
     assert browser.title == "railride report: coach"
+    # an 800 px wide window: the comfort table fits and nothing scrolls sideways
+    browser.set_window_size(800, 900)
+    fits = browser.execute_script(
+        "const t = document.querySelector('table.comfort').getBoundingClientRect();"
+        "const d = document.documentElement;"
+        "return [t.left >= 0, t.right <= d.clientWidth, d.scrollWidth <= d.clientWidth,"
+        " t.right, d.clientWidth];")
+    assert fits[:3] == [True, True, True], fits
     # full-page screenshot for a person to look at
     height = browser.execute_script("return document.documentElement.scrollHeight;")
     browser.set_window_size(1280, min(int(height) + 100, 16000))

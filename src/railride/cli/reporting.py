@@ -11,6 +11,9 @@ from railride.cli import common
 from railride.report.build import write_report
 from railride.track.registry import TRACK_NAMES
 
+__all__ = ["COMMANDS", "DEFAULT_RESPONSE_SPEEDS_KMH", "DEFAULT_SPEEDS_KMH", "MAX_SPEEDS",
+           "parse_speeds", "report"]
+
 DEFAULT_SPEEDS_KMH = "20:300:10"
 """Default comfort sweep on the command line [km/h]."""
 
@@ -42,12 +45,14 @@ def parse_speeds(text: str, name: str = "--speeds") -> np.ndarray:
               help="Report folder (created; an existing one must be empty or a railride "
                    "report).")
 @click.option("--force", is_flag=True,
-              help="Write into a non-empty folder railride did not create (deletes nothing).")
+              help="Write into a non-empty folder railride did not create: adds the report's "
+                   "files; never overwrites or deletes a file railride did not write.")
 def report(vehicle_file: Path | None, speeds: str, response_speeds: str,
            detail_speed: float | None, track: str, output: Path, force: bool) -> None:
     """Write the ride report: index.html with every figure, plus PNG, SVG and CSV files.
 
-    Runs the whole model of Dumitriu (2015) for the vehicle (default: the preset
+    The report is written all or nothing (an error, Ctrl-C or SIGTERM leaves the old
+    report, or no folder); the same input gives the same bytes. Runs the whole model of Dumitriu (2015) for the vehicle (default: the preset
     "coach"): parameters and modes, geometric filtering, partial and carbody response
     functions, acceleration PSDs, a_rms, N_MV (paper eq 72 and EN 12299) and Sperling's
     Wz against speed, and notes on the model's assumptions and the paper's slips.

@@ -67,3 +67,20 @@ coefficient, power of f) for 0.5-5.9 Hz: 0.325·f², 5.9-20 Hz: 400/f², above 2
 SPERLING_F_LATERAL = ((5.4, 0.8, 2.0), (26.0, 650.0, -2.0), (float("inf"), 1.0, 0.0))
 """Sperling's frequency factor F(f) for lateral vibration: 0.5-5.4 Hz: 0.8·f²,
 5.4-26 Hz: 650/f², above 26 Hz: 1 (same layout as :data:`SPERLING_F_VERTICAL`)."""
+
+# --- Sperling's comfort scale for Wz (passenger perception; [3]) ----------------------
+# Values as tabulated from [3] in the railway literature, e.g. Table 4 of the article
+# doi:10.1007/s40864-015-0007-8 (Urban Rail Transit, 2015); not checked against [3].
+SPERLING_SCALE_LOWER_BOUNDS = (1.0, 2.0, 2.5, 3.0, 3.25, 3.5, 4.0)
+"""Wz at which each perception level of Sperling's comfort scale begins [-]."""
+
+SPERLING_SCALE_LABELS = (
+    "just noticeable",
+    "clearly noticeable",
+    "more pronounced, not unpleasant",
+    "strong, irregular, still tolerable",
+    "very irregular",
+    "extremely irregular, unpleasant",
+    "extremely unpleasant",
+)
+"""Perception levels of Sperling's comfort scale, from :data:`SPERLING_SCALE_LOWER_BOUNDS`."""
