@@ -35,7 +35,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -57,6 +57,7 @@ __all__ = [
     "PAPER_EQUATIONS",
     "POINT_COLOURS",
     "POINT_LABELS",
+    "LEGEND_GAP",
     "PsdScale",
     "SPERLING_BAND_COLOURS",
     "partial_response_curves",
@@ -101,9 +102,9 @@ PAPER_EQUATIONS = {
 }
 """Equation of [1] of each partial response function, shown in the legend [-]."""
 
-_LEGEND = {"fontsize": "small", "frameon": False, "loc": "upper center",
-           "bbox_to_anchor": (0.5, 0.0), "borderaxespad": 4.4}
-"""A legend under the axes, clear of the tick labels and the axis label."""
+LEGEND_GAP = 4.4
+"""Gap between the axes and a legend below them, clear of the tick labels and the axis
+label [font sizes of the legend]."""
 
 _LOG_DECADES = 4.0
 """Most decades a logarithmic ordinate spans below its top [-]."""
@@ -134,7 +135,7 @@ def _axes(ax: Axes | None, figsize: tuple[float, float] = FIGURE_SIZE_IN) -> Axe
 
 
 def _axes_list(axes: Sequence[Axes] | None, n: int, figsize: tuple[float, float],
-               **subplots: object) -> tuple[Figure, list[Axes]]:
+               **subplots: Any) -> tuple[Figure, list[Axes]]:
     if axes is None:
         fig = Figure(figsize=figsize, layout="constrained")
         grid = fig.subplots(**subplots, squeeze=False)
@@ -153,6 +154,16 @@ def _point_line(ax: Axes, x: np.ndarray, y: np.ndarray, name: str, *, gid: str |
                       label=POINT_LABELS.get(name, name) if label is None else label,
                       **style)  # type: ignore[arg-type]
     line.set_gid(name if gid is None else gid)
+
+
+_MINOR_SUBS = tuple(float(k) for k in range(2, 10))
+
+
+def _legend_below(ax: Axes, ncol: int, **options: object) -> None:
+    """A legend under the axes, never over a curve."""
+    ax.legend(ncol=ncol, fontsize="small", frameon=False, loc="upper center",
+              bbox_to_anchor=(0.5, 0.0), borderaxespad=LEGEND_GAP,
+              **options)  # type: ignore[arg-type]
 
 
 def _log_range(values: Sequence[np.ndarray], x: np.ndarray, xlim: tuple[float, float]
@@ -197,12 +208,12 @@ def _log_axes(ax: Axes, *, x: bool = True, y: bool = True) -> None:
         ax.set_xscale("log", nonpositive="mask")
         ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-        ax.xaxis.set_minor_locator(LogLocator(subs=np.arange(2, 10) * 1.0))
+        ax.xaxis.set_minor_locator(LogLocator(subs=_MINOR_SUBS))
         ax.xaxis.set_minor_formatter(NullFormatter())
     if y:
         ax.set_yscale("log", nonpositive="mask")
         ax.yaxis.set_major_locator(LogLocator())
-        ax.yaxis.set_minor_locator(LogLocator(subs=np.arange(2, 10) * 1.0))
+        ax.yaxis.set_minor_locator(LogLocator(subs=_MINOR_SUBS))
         ax.yaxis.set_minor_formatter(NullFormatter())
 
 
@@ -257,7 +268,7 @@ def plot_geometric_filter(hf: GeometricFilter, ax: Axes | None = None, *,
     ax.set_xlabel("frequency f [Hz]")
     ax.set_ylabel("|Hf| [-]")
     ax.set_title(title or f"Geometric filtering at {m_s_to_kmh(speed):g} km/h")
-    ax.legend(ncol=2, **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(ax, 2)
     ax.grid(True, alpha=0.3)
     return ax
 
@@ -349,7 +360,7 @@ def plot_partial_responses(partial: PartialResponse, ax: Axes | None = None, *,
     ax.set_ylabel("|partial response| [-]")
     ax.set_title(title or f"Partial response functions, {partial.model.vehicle.name} "
                           "(independent of speed)")
-    ax.legend(ncol=2, **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(ax, 2)
     ax.grid(True, which="both", alpha=0.3)
     return ax
 
@@ -404,8 +415,8 @@ def plot_response_functions(response: CarbodyResponse,
         panel.set_xlim(*xlim)
         panel.set_ylim(*_log_range(moduli, f, xlim))
     panels[-1].set_xlabel("frequency f [Hz]")
-    panels[-1].legend(ncol=min(speeds.size, 6), title="carbody displacement per unit "
-                      "irregularity at", title_fontsize="small", **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(panels[-1], min(speeds.size, 6), title="carbody displacement per unit "
+                  "irregularity at", title_fontsize="small")
     return fig
 
 
@@ -458,7 +469,7 @@ def plot_acceleration_psd(spectra: ResponseSpectra, ax: Axes | None = None, *,
     on = f", track {track_name}" if track_name else ""
     ax.set_title(f"Carbody vertical acceleration PSD at {m_s_to_kmh(speed):g} km/h{on}"
                  + (" (log axes)" if scale == "log" else ""))
-    ax.legend(ncol=3, **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(ax, 3)
     return ax
 
 
@@ -540,7 +551,7 @@ def plot_comfort_vs_speed(result: RideComfort,
            COMFORT_BAND_COLOURS, (0.0, upper), "EN 12299: ")
     _speed_axis(bottom, kmh)
     bottom.set_ylabel("mean comfort index N_MV [-]")
-    bottom.legend(ncol=2, **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(bottom, 2)
     bottom.grid(True, alpha=0.3)
     return fig
 
@@ -581,6 +592,6 @@ def plot_sperling_vs_speed(result: RideComfort, ax: Axes | None = None) -> Axes:
     ax.set_ylabel("Sperling ride index Wz [-]")
     ax.set_title(f"Sperling ride index (vertical), {result.vehicle_name} on "
                  f"{result.track_name}; scale: Sperling & Betzhold (1956)", fontsize="medium")
-    ax.legend(ncol=3, **_LEGEND)  # type: ignore[arg-type]
+    _legend_below(ax, 3)
     ax.grid(True, alpha=0.3)
     return ax

@@ -202,7 +202,7 @@ def comfort_page_table(result: RideComfort, digits: int = 3) -> str:
                 extra = ""
                 if field == "n_mv_en12299" and math.isfinite(value):
                     k = int(np.searchsorted(bounds, value, side="right"))
-                    extra = f' c{k}" title="{e(comfort_verdict(value))}'
+                    extra = f' c{k}" title="{e(str(comfort_verdict(value)))}'
                 cells.append(f'<td class="num{extra}">{significant(value, digits)}</td>')
         body.append("<tr>" + "".join(cells) + "</tr>")
     return (f'<table class="comfort"><thead>{top}{second}</thead>'
