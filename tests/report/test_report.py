@@ -54,6 +54,11 @@ def read_csv(path):
 
 
 @pytest.fixture(scope="module")
+def computed():
+    return compute_report(preset(), speeds_m_s=SPEEDS)
+
+
+@pytest.fixture(scope="module")
 def written(tmp_path_factory):
     folder = tmp_path_factory.mktemp("reports") / "coach-report"
     return write_report(preset(), folder, speeds_m_s=SPEEDS)
@@ -223,16 +228,19 @@ def test_rerun_into_its_own_folder(tmp_path):
     assert_allclose(data[:, 0], [120.0, 200.0], rtol=RTOL)  # replaced by the second run
 
 
-def test_other_folder_cases(tmp_path):
+def test_other_folder_cases(tmp_path, computed):
+    # the folder rules need no new computation: write one computed report three ways
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert write_report(preset(), empty, speeds_m_s=SPEEDS[:1]).path_index.is_file()
+    assert computed.write(empty).path_index.is_file()
     nested = tmp_path / "a" / "b"
-    assert write_report(preset(), nested, speeds_m_s=SPEEDS[:1]).path_index.is_file()
+    assert computed.write(nested).path_index.is_file()
     a_file = tmp_path / "file.txt"
     a_file.write_text("x")
     with pytest.raises(ParameterError, match=r"output folder '.*file\.txt' is a file"):
-        write_report(preset(), a_file, speeds_m_s=SPEEDS[:1])
+        computed.write(a_file)
+    with pytest.raises(ParameterError, match=r"output folder '.*file\.txt' is a file"):
+        write_report(preset(), a_file, speeds_m_s=SPEEDS[:1])  # refused before computing
 
 
 def test_a_failure_leaves_no_half_written_index(tmp_path, monkeypatch):
@@ -281,11 +289,6 @@ def test_files_are_readable_like_any_new_file(written):
     mask = os.umask(0)
     os.umask(mask)
     assert (written.path_index.stat().st_mode & 0o777) == (0o666 & ~mask)
-
-
-@pytest.fixture(scope="module")
-def computed():
-    return compute_report(preset(), speeds_m_s=SPEEDS)
 
 
 def test_the_same_input_gives_the_same_bytes_in_every_file(computed):
