@@ -53,9 +53,10 @@ def report(vehicle_file: Path | None, speeds: str, response_speeds: str,
 
     The report is written all or nothing (an error, Ctrl-C or SIGTERM leaves the old
     report, or no folder); the same input gives the same bytes. Runs the whole model of
-    Dumitriu (2015) for the vehicle (default: the preset "coach"): parameters and modes, geometric filtering, partial and carbody response
-    functions, acceleration PSDs, a_rms, N_MV (paper eq 72 and EN 12299) and Sperling's
-    Wz against speed, and notes on the model's assumptions and the paper's slips.
+    Dumitriu (2015) for the vehicle (default: the preset "coach"): parameters and modes,
+    geometric filtering, partial and carbody response functions, acceleration PSDs, a_rms,
+    N_MV (paper eq 72 and EN 12299) and Sperling's Wz against speed, and notes on the
+    model's assumptions and the paper's slips.
     """
     sweep = parse_speeds(speeds)
     responses = parse_speeds(response_speeds, "--response-speeds")
