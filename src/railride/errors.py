@@ -6,6 +6,11 @@ message names the offending field, the value received and what was expected.
 
 from __future__ import annotations
 
+__all__ = [
+    "RailrideError", "ParameterError", "VehicleFileError", "DataFileError", "AccuracyWarning",
+    "describe",
+]
+
 
 class RailrideError(Exception):
     """Base class of every error railride raises on purpose."""

@@ -20,6 +20,10 @@ import pint
 
 from railride.errors import ParameterError, describe
 
+__all__ = [
+    "KMH_PER_M_S", "unit_registry", "to_si", "kmh_to_m_s", "m_s_to_kmh",
+]
+
 KMH_PER_M_S = 3.6
 """Kilometres per hour in one metre per second [km h⁻¹ / (m s⁻¹)] (exact)."""
 

@@ -19,6 +19,13 @@ References
 
 from __future__ import annotations
 
+__all__ = [
+    "EN12299_WINDOW_S", "EN12299_PERCENTILE", "EN12299_NMV_FACTOR",
+    "COMFORT_SCALE_UPPER_BOUNDS", "COMFORT_SCALE_LABELS", "GAUSSIAN_QUANTILE_PROBABILITY",
+    "SPERLING_COEFFICIENT", "SPERLING_EXPONENT", "SPERLING_CM_PER_M", "SPERLING_F_VERTICAL",
+    "SPERLING_F_LATERAL",
+]
+
 # --- EN 12299 mean comfort, standard method (clause 5.2 of [1]; eq 69 of [4]) ----------
 EN12299_WINDOW_S = 5.0
 """Length of the consecutive, non-overlapping RMS windows of the standard method [s]."""

@@ -102,6 +102,13 @@ from railride.comfort import constants as cc
 from railride.comfort import weighting as _weighting
 from railride.errors import ParameterError, describe
 
+__all__ = [
+    "WeightingSpec", "P95Method", "P95_METHODS", "SperlingDirection", "SPERLING_DIRECTIONS",
+    "weighted_rms", "nmv_gaussian_quantile", "karhunen_loeve_eigenvalues", "window_rms_p95",
+    "window_rms_p95_gamma", "MeanComfort", "mean_comfort_standard", "comfort_verdict",
+    "sperling_from_weighted_mean_square", "sperling_index", "iso2631_weighted_rms",
+]
+
 WeightingSpec = str | Callable[[np.ndarray], ArrayLike] | None
 """A weighting: a name known to :mod:`railride.comfort.weighting`, a callable returning the
 (complex or real) response at ``frequency_hz``, or None for no weighting."""

@@ -70,6 +70,12 @@ from scipy.optimize import minimize_scalar
 from railride.comfort import weighting_constants as c
 from railride.errors import AccuracyWarning, ParameterError, describe
 
+__all__ = [
+    "WeightingName", "WEIGHTING_NAMES", "minimum_sample_rate_hz", "weighting_response",
+    "weighting_magnitude_squared", "AnalogWeighting", "analog_weighting", "DigitalWeighting",
+    "digital_weighting", "WeightingError", "digital_weighting_error",
+]
+
 WeightingName = Literal[
     "wa",
     "wb",

@@ -42,6 +42,19 @@ from __future__ import annotations
 import math
 from typing import Final
 
+__all__ = [
+    "EN12299_F1_HZ", "EN12299_F2_HZ", "EN12299_Q1", "EN12299_WB_F3_HZ", "EN12299_WB_F4_HZ",
+    "EN12299_WB_Q2", "EN12299_WB_F5_HZ", "EN12299_WB_Q3", "EN12299_WB_F6_HZ", "EN12299_WB_Q4",
+    "EN12299_WB_K", "ISO_F1_HZ", "ISO_F2_HZ", "ISO_Q1", "ISO_WB_F3_HZ", "ISO_WB_F4_HZ",
+    "ISO_WB_Q4", "ISO_WB_F5_HZ", "ISO_WB_Q5", "ISO_WB_F6_HZ", "ISO_WB_Q6", "ISO_WB_K",
+    "ISO_WD_F3_HZ", "ISO_WD_F4_HZ", "ISO_WD_Q4", "ISO_WD_K", "ISO_WK_F3_HZ", "ISO_WK_F4_HZ",
+    "ISO_WK_Q4", "ISO_WK_F5_HZ", "ISO_WK_Q5", "ISO_WK_F6_HZ", "ISO_WK_Q6", "ISO_WK_K",
+    "SPERLING_GAIN", "SPERLING_N1", "SPERLING_N2", "SPERLING_D1", "SPERLING_D2", "SPERLING_D3",
+    "SPERLING_LATERAL_FACTOR", "ISO_EVALUATION_BAND_HZ", "SPERLING_EVALUATION_BAND_HZ",
+    "DIGITAL_BAND_FRACTION_OF_FS", "ISO_MIN_DIGITAL_BAND_TOP_HZ",
+    "SPERLING_MIN_DIGITAL_BAND_TOP_HZ",
+]
+
 # --- Paper / EN 12299 Wb (eqs. 70-71 of [1]; EN 12299 Annex A [2]) -------------------
 EN12299_F1_HZ: Final = 0.4  # high-pass band limit f1, eq. 70 [1]
 EN12299_F2_HZ: Final = 100.0  # low-pass band limit f2, eq. 70 [1]

@@ -26,6 +26,12 @@ from numpy.typing import ArrayLike
 
 from railride.errors import ParameterError, describe
 
+__all__ = [
+    "SYMMETRIC_MODE_SIGNS", "ANTISYMMETRIC_MODE_SIGNS", "axle_positions", "check_speed",
+    "check_frequency", "GeometricFilter", "geometric_filter", "filter_factors",
+    "filter_zero_frequencies",
+]
+
 SYMMETRIC_MODE_SIGNS = np.array([[1.0, 1.0, 1.0, 1.0], [1.0, -1.0, -1.0, 1.0]])
 """Rows: axle signs of η1⁺ (symmetric bounce) and η2⁺ (symmetric pitch), eq 17 [-].
 

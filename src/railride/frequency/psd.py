@@ -28,6 +28,11 @@ from railride.frequency.geometric_filter import check_speed
 from railride.frequency.response import CarbodyResponse
 from railride.track.spectra import TrackSpectrum, spatial_to_temporal_psd
 
+__all__ = [
+    "one_sided_per_hz", "track_temporal_psd", "track_wavenumber_warning", "ResponseSpectra",
+    "reference_points", "acceleration_psd",
+]
+
 
 def one_sided_per_hz(psd_rad_s: ArrayLike) -> np.ndarray:
     """Convert a PSD from the paper's convention to one-sided per hertz.

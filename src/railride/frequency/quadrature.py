@@ -29,6 +29,10 @@ from scipy.integrate import simpson
 
 from railride.errors import ParameterError
 
+__all__ = [
+    "Integrand", "Hook", "BandIntegrals", "grid", "simpson_with_error", "integrate_band",
+]
+
 Integrand = Callable[[int, np.ndarray, np.ndarray], np.ndarray]
 """``integrand(level, frequency_hz, cases) -> array (len(cases), n_quantities, nf)``."""
 

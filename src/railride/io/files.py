@@ -19,6 +19,10 @@ import numpy as np
 
 from railride.errors import ParameterError
 
+__all__ = [
+    "safe_output", "write_csv",
+]
+
 
 @contextlib.contextmanager
 def safe_output(path: str | Path, *, overwrite: bool = False, mode: str = "w") -> Iterator[IO]:

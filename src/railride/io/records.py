@@ -49,6 +49,12 @@ from railride.comfort import weighting
 from railride.errors import DataFileError, ParameterError, describe
 from railride.timedomain.evaluate import EvaluationResult, evaluate_acceleration
 
+__all__ = [
+    "Axis", "AXES", "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN",
+    "TIME_UNIFORMITY_TOLERANCE", "FS_AGREEMENT_TOLERANCE", "AccelerationRecord",
+    "read_acceleration_csv", "FileEvaluation", "evaluate_file",
+]
+
 Axis = Literal["az", "ax", "ay"]
 AXES: tuple[str, ...] = get_args(Axis)
 """Keys of the column mapping: vertical, longitudinal, lateral acceleration."""

@@ -29,6 +29,11 @@ import numpy as np
 from railride.model import beam
 from railride.model.vehicle import Vehicle
 
+__all__ = [
+    "Symmetry", "SYMMETRIC_COORDINATES", "ANTISYMMETRIC_COORDINATES", "Subsystem",
+    "VehicleModel", "assemble_model", "DerivedParameter", "derived_parameters",
+]
+
 Symmetry = Literal["symmetric", "antisymmetric"]
 
 SYMMETRIC_COORDINATES = (

@@ -25,6 +25,12 @@ from scipy.optimize import brentq
 
 from railride.errors import ParameterError
 
+__all__ = [
+    "BENDING_MODES", "eigenvalue", "mode_shape", "modal_mass", "modal_stiffness",
+    "modal_damping", "natural_frequency", "bending_stiffness_from_frequency",
+    "bending_damping_from_ratio",
+]
+
 BENDING_MODES = (2, 3)
 """Bending-mode indices used by the model (paper notation) [-]."""
 

@@ -25,6 +25,10 @@ import numpy as np
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 
+__all__ = [
+    "Mode", "modal_analysis",
+]
+
 
 @dataclass(frozen=True)
 class Mode:

@@ -36,6 +36,11 @@ from railride.errors import ParameterError, VehicleFileError, describe
 from railride.model import beam
 from railride.units import to_si
 
+__all__ = [
+    "Rule", "FieldSpec", "SCHEMA", "EITHER_OR", "Carbody", "Bogie", "Secondary", "Primary",
+    "Vehicle", "load_vehicle", "PRESETS", "preset_text", "preset", "vehicle_or_preset",
+]
+
 Rule = Literal["positive", "non-negative", "any"]
 
 

@@ -55,6 +55,11 @@ from railride.model.vehicle import Vehicle
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
+__all__ = [
+    "Measure", "MEASURES", "POINTS_PER_PERIOD", "MIN_POINTS", "MAX_POINTS", "RideComfort",
+    "ride_comfort",
+]
+
 Measure = Literal["a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631"]
 MEASURES: tuple[str, ...] = ("a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631")
 """The measures :func:`ride_comfort` can compute (all by default)."""

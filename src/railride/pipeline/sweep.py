@@ -20,6 +20,10 @@ from railride.errors import ParameterError, describe
 from railride.model.vehicle import Vehicle
 from railride.pipeline.ride import RideComfort, ride_comfort
 
+__all__ = [
+    "ParameterSweep", "parameter_sweep",
+]
+
 
 @dataclass(frozen=True)
 class ParameterSweep:

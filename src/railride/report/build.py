@@ -62,6 +62,12 @@ from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 from railride.units import kmh_to_m_s, m_s_to_kmh
 
+__all__ = [
+    "MARKER_NAME", "DEFAULT_SPEEDS_M_S", "DEFAULT_RESPONSE_SPEEDS_M_S", "PNG_DPI",
+    "LOW_FREQUENCY_HZ", "ReportFigure", "ReportResult", "prepare_folder", "vehicle_rows",
+    "MODE_HEADER", "COMFORT_COLUMNS", "FIGURES", "long_wave_limits", "write_report",
+]
+
 MARKER_NAME = ".railride-report"
 """File that marks a folder as written by :func:`write_report`."""
 

@@ -43,6 +43,13 @@ from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 from railride.units import m_s_to_kmh
 
+__all__ = [
+    "DEFAULT_FREQUENCY_HZ", "POINT_COLOURS", "POINT_LABELS", "COMFORT_BAND_COLOURS",
+    "FIGURE_SIZE_IN", "plot_geometric_filter", "PARTIAL_RESPONSE_CURVES",
+    "plot_partial_responses", "plot_response_functions", "plot_acceleration_psd",
+    "plot_comfort_vs_speed", "plot_sperling_vs_speed",
+]
+
 DEFAULT_FREQUENCY_HZ = np.linspace(0.0, 20.0, 2001)
 """Default frequency grid of the frequency-domain figures: the paper's 0–20 Hz band in
 0.01 Hz steps, fine enough for the geometric-filter oscillation down to 20 km/h [Hz]."""

@@ -90,6 +90,12 @@ from railride.comfort import weighting
 from railride.comfort.measures import sperling_from_weighted_mean_square
 from railride.errors import ParameterError, describe
 
+__all__ = [
+    "EvaluationResult", "DEFAULT_WEIGHTING_RATE_HZ", "oversampling_factor", "weight_signal",
+    "effective_weighting_response", "window_rms", "p95_of_windows", "sperling_time_domain",
+    "evaluate_acceleration",
+]
+
 
 @dataclass(frozen=True)
 class EvaluationResult:

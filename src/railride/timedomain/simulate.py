@@ -93,6 +93,12 @@ from railride.frequency.geometric_filter import (
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 
+__all__ = [
+    "RUN_IN_DECAY", "MAX_DEFAULT_RUN_IN_S", "CHUNK_SAMPLES", "EIGENVECTOR_CONDITION_LIMIT",
+    "TrackProfileLike", "SimulationResult", "DiscreteSubsystem", "state_space", "discretise",
+    "slowest_decay_time", "default_run_in", "InputFunction", "simulate", "simulate_axle_inputs",
+]
+
 RUN_IN_DECAY = 1e-8
 """Factor by which the slowest mode's start-up transient decays over the default run-in [-]."""
 

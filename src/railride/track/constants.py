@@ -24,6 +24,12 @@ from __future__ import annotations
 from types import MappingProxyType
 from typing import Final
 
+__all__ = [
+    "ORE_B176_OMEGA_C_RAD_M", "ORE_B176_OMEGA_R_RAD_M", "ORE_B176_A_HIGH_QUALITY_RAD_M",
+    "ORE_B176_A_LOW_QUALITY_RAD_M", "FRA_K", "FRA_OMEGA_C_RAD_M", "FRA_A_V_CM2_RAD_M",
+    "FRA_WAVELENGTH_RANGE_M", "CM2_TO_M2", "MM2_TO_M2",
+]
+
 # --- ORE B176 / "German" spectrum, eq. 62 of [1] -------------------------------------
 # S(Omega) = A * Oc^2 / ((Omega^2 + Or^2) * (Omega^2 + Oc^2))  [m^2/(rad/m)], with the
 # paper's variance convention (1/pi) * integral_0^inf S dOmega (same 1/pi as eq. 68).

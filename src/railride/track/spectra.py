@@ -60,6 +60,7 @@ __all__ = [
     "spatial_to_temporal_psd",
     "to_wavenumber_rad_m",
     "track_variance",
+    "wavelength_band_to_wavenumbers",
 ]
 
 
