@@ -35,6 +35,11 @@ from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 
+__all__ = [
+    "ReferencePartials", "PartialResponse", "CarbodyResponse", "partial_response",
+    "carbody_response",
+]
+
 
 def _solve_subsystem(system: Subsystem, omega: np.ndarray) -> np.ndarray:
     """Hp = [−ω²M + iωC + K]⁻¹ [iωP + R] for every ω at once (eq 40), shape (nf, 4, 2)."""
@@ -228,6 +233,43 @@ class CarbodyResponse:
     def bogie2(self) -> np.ndarray:
         """Hcb2, response above the trailing bogie, x = L/2 − ac (eq 51) [-]."""
         return self.at(self.model.bogie_abscissae[1])
+
+    def to_table(self, x_m: ArrayLike = ()) -> dict[str, np.ndarray]:
+        """The response functions as named columns, the layout of ``railride frf``.
+
+        Columns ``frequency_hz`` [Hz], then the real and imaginary parts of Hc [m/m]
+        (eq 46) at the centre (eq 47), above the leading and trailing bogies (eq 51)
+        and at each extra abscissa: ``centre_re``, ``centre_im``, ``bogie1_re``, …,
+        ``x{x:g}_re``, ``x{x:g}_im``. One speed (a scalar ``speed_m_s``) gives one row
+        per frequency; an array of speeds gives one row per (speed, frequency), speed
+        first, with a leading column ``speed_kmh`` [km/h].
+
+        Parameters
+        ----------
+        x_m : array_like, optional
+            Extra abscissae from the rear end, 0 ≤ x ≤ L [m].
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Column name -> equal-length float column, in order.
+        """
+        extra = np.atleast_1d(np.asarray(x_m, dtype=float))
+        points = [("centre", self.centre), ("bogie1", self.bogie1), ("bogie2", self.bogie2)]
+        if extra.size:
+            values = self.at(extra)
+            points += [(f"x{x:g}", values[i]) for i, x in enumerate(extra)]
+        table: dict[str, np.ndarray] = {}
+        if self.speed_m_s.ndim:
+            n_speeds = self.speed_m_s.size
+            table["speed_kmh"] = np.repeat(self.speed_m_s.ravel() * 3.6, self.frequency_hz.size)
+            table["frequency_hz"] = np.tile(self.frequency_hz, n_speeds)
+        else:
+            table["frequency_hz"] = self.frequency_hz
+        for name, h in points:
+            table[f"{name}_re"] = h.real.ravel()
+            table[f"{name}_im"] = h.imag.ravel()
+        return table
 
 
 def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike) -> PartialResponse:
