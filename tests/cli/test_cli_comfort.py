@@ -56,8 +56,9 @@ def test_comfort_speed_range_and_table(capsys):
     (["--speeds", "10:50"], "expected START:STOP:STEP"),
     ([], "give exactly one of --speed"),
     (["--speed", "80", "--speeds", "1:2:1"], "give exactly one of --speed"),
-    (["--speed", "80", "--fmax", "0"], "'--fmax': 0 Hz: expected a value greater"),
-    (["--speed", "80", "--rtol", "2"], "'--rtol': 2: expected a relative accuracy"),
+    # band and accuracy are checked by the library (ride_comfort), not again by the CLI
+    (["--speed", "80", "--fmax", "0"], "band_hz = (0.0, 0.0): expected 0 <= fmin < fmax"),
+    (["--speed", "80", "--rtol", "2"], "rtol = 2.0: expected a relative accuracy in (0, 1)"),
     (["--speed", "80", "--track", "ore"], "track spectrum 'ore' is neither a known name"),
 ])
 def test_comfort_bad_input(capsys, args, message):

@@ -108,3 +108,32 @@ def test_vehicle_template(tmp_path, capsys):
     code, _, err = run(capsys, "vehicle", "--template", str(t))
     assert code == 2 and "refusing to overwrite" in err
     assert run(capsys, "modes", str(t))[0] == 0
+
+
+def test_vehicle_template_to_standard_output(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "vehicle", "--template", "-")
+    assert code == 0 and out == preset_text()
+    assert err == "wrote standard output: the preset 'coach' as a commented vehicle file\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_vehicle_json_matches_the_table(capsys):
+    code, table, _ = run(capsys, "vehicle")
+    code_json, out, _ = run(capsys, "vehicle", "--json")
+    assert code == code_json == 0
+    data = json.loads(out)
+    for section, rows in data["parameters"].items():
+        assert f"[{section}]" in table
+        for key, row in rows.items():
+            assert f"  {key:<24} {row['symbol']:>4} = {row['value']:<14.6g} [{row['unit']}]" \
+                in table
+    assert len(data["derived"]) == table.split("[derived]")[1].count(" = ")
+
+
+def test_frf_to_standard_output_is_the_file(tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    assert run(capsys, "frf", "--speed", "160", "--n", "21", "--x", "3.5", "-o", str(out))[0] == 0
+    code, stdout, err = run(capsys, "frf", "--speed", "160", "--n", "21", "--x", "3.5", "-o", "-")
+    assert code == 0 and stdout == out.read_text()
+    assert err.startswith("wrote standard output: 21 frequencies 0-20 Hz at 160 km/h")

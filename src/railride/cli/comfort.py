@@ -11,18 +11,21 @@ import numpy as np
 from railride.cli import common
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import partial_response
-from railride.io.files import write_csv
 from railride.model.vehicle import SCHEMA
 from railride.pipeline.ride import ride_comfort
 from railride.pipeline.sweep import parameter_sweep
 from railride.track.registry import track_spectrum
 from railride.units import to_si
 
+__all__ = [
+    "comfort", "psd", "sweep", "COMMANDS",
+]
 
-@click.command()
+
+@click.command(epilog=common.measures_help())
 @common.vehicle_argument
 @common.ride_options
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@common.json_option
 def comfort(vehicle_file: Path | None, speed: str | None, speeds: str | None, track: str,
             fmin: float, fmax: float, rtol: float, as_json: bool) -> None:
     """RMS acceleration and comfort indices at the centre and above the bogies.
@@ -32,8 +35,7 @@ def comfort(vehicle_file: Path | None, speed: str | None, speeds: str | None, tr
     from the PSD; wz is Sperling's index; a_w_iso2631 uses ISO 2631-1 Wk.
     """
     v = common.speeds_from_options(speed, speeds)
-    band = common.frequency_band(fmin, fmax)
-    common.check_rtol(rtol)
+    band = (fmin, fmax)
     vehicle = common.load(vehicle_file)
     result = ride_comfort(vehicle, v, track=track_spectrum(track), band_hz=band, rtol=rtol,
                           progress=True)
@@ -56,17 +58,13 @@ def comfort(vehicle_file: Path | None, speed: str | None, speeds: str | None, tr
 
 @click.command()
 @common.vehicle_argument
-@click.option("--speed", type=float, required=True, help="Vehicle speed [km/h].")
+@common.speed_option(single=True, help="Vehicle speed [km/h]")
 @common.track_option
-@click.option("--fmin", type=float, default=0.0, show_default=True, help="Lowest frequency [Hz].")
-@click.option("--fmax", type=float, default=20.0, show_default=True,
-              help="Highest frequency [Hz].")
-@click.option("--n", "n_points", type=int, default=2001, show_default=True,
-              help="Number of frequency points.")
+@common.grid_options
 @common.output_option
 @common.force_option
 def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: float,
-        n_points: int, output: Path, force: bool) -> None:
+        n_points: int, output: Path | None, force: bool) -> None:
     """Write the carbody acceleration PSDs at the three points (eq 67) to a CSV file.
 
     One-sided PSDs per hertz, (m/s²)²/Hz: variance = ∫ PSD df. The track's temporal PSD
@@ -81,12 +79,12 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     for i, name in enumerate(spectra.point_names):
         header.append(f"{name}_acc_psd_m2_s4_per_hz")
         columns.append(spectra.acceleration_psd_m2_s4_hz[i])
-    write_csv(output, header, columns, overwrite=force)
-    click.echo(f"wrote {output}: one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} km/h "
-               f"on track {track_spectrum(track).name}")
+    common.write_csv(output, header, columns, overwrite=force)
+    common.echo_written(output, f"one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} "
+                        f"km/h on track {track_spectrum(track).name}")
 
 
-@click.command()
+@click.command(epilog=common.measures_help())
 @common.vehicle_argument
 @click.option("--parameter", "parameter", required=True,
               help="Vehicle parameter as in the TOML file, e.g. secondary.vertical_stiffness "
@@ -98,15 +96,14 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
 @common.force_option
 def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | None,
           speeds: str | None, track: str, fmin: float, fmax: float, rtol: float,
-          output: Path, force: bool) -> None:
+          output: Path | None, force: bool) -> None:
     """Comfort over one vehicle parameter and speed, written as a long-format CSV.
 
     One row per (value, speed, point) with the measures of `railride comfort`; the value
     column carries the parameter's SI unit.
     """
     v = common.speeds_from_options(speed, speeds)
-    band = common.frequency_band(fmin, fmax)
-    common.check_rtol(rtol)
+    band = (fmin, fmax)
     section, _, key = parameter.partition(".")
     spec = next((f for f in SCHEMA.get(section, ()) if f.key == key), None)
     if spec is None:
@@ -127,10 +124,10 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     header = [f"{parameter} [{spec.unit}]", "speed_kmh", "point_x_m", *fields]
     columns = [value_col, speed_col, first.x_m[point_col]]
     columns += [result.stack(name).ravel() for name in fields]
-    write_csv(output, header, columns, overwrite=force)
-    click.echo(f"wrote {output}: {len(numbers)} values of {parameter} x {n_speeds} speeds x "
-               f"{n_points} points (point_x_m: centre {first.x_m[0]:g} m, bogie1 "
-               f"{first.x_m[1]:g} m, bogie2 {first.x_m[2]:g} m)")
+    common.write_csv(output, header, columns, overwrite=force)
+    common.echo_written(output, f"{len(numbers)} values of {parameter} x {n_speeds} speeds "
+                        f"x {n_points} points (point_x_m: centre {first.x_m[0]:g} m, bogie1 "
+                        f"{first.x_m[1]:g} m, bogie2 {first.x_m[2]:g} m)")
 
 
 def _number_or_text(item: str) -> float | str:

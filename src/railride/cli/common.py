@@ -1,16 +1,81 @@
-"""Options and conversions shared by the railride commands (the unit boundary)."""
+"""Options and conversions shared by the railride commands (the unit boundary).
+
+Each option that several commands take is defined here once, so that it means the same
+on every command:
+
+- ``--speed`` [km/h]: one speed ``160``, a list ``80,160,200`` or a range
+  ``START:STOP:STEP`` (STOP included when on the grid); ``--speeds`` is its old spelling,
+  still accepted where it existed. A command that runs at one speed refuses a list.
+- ``-o/--output FILE``: the file to write, never over an existing one without
+  ``--force``; ``-o -`` writes to standard output (the summary line then goes to standard
+  error).
+- ``--json``: print JSON instead of the table.
+- ``--track``: a name from :data:`railride.track.registry.TRACK_NAMES` or a CSV file.
+- ``--force``: replace an existing output.
+
+Values are parsed here and converted once to SI (km/h → m/s); the library checks what it
+is given, and its :class:`~railride.errors.ParameterError` is shown as one line by
+:func:`railride.cli.main`. The CLI checks only what the library never sees: the km/h
+value as typed, the syntax of lists and ranges, and the frequency grid it builds itself.
+
+This module imports nothing heavy at load time: ``railride --version`` and ``--help``
+import it without numpy or the model.
+"""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
-import numpy as np
 
-from railride.model.vehicle import Vehicle, vehicle_or_preset
-from railride.units import kmh_to_m_s
+if TYPE_CHECKING:
+    import numpy as np
+
+    from railride.model.vehicle import Vehicle
+
+__all__ = [
+    "DEFAULT_TRACK",
+    "MAX_SPEEDS",
+    "MEASURE_HELP",
+    "SpeedType",
+    "echo_written",
+    "force_folder_option",
+    "force_option",
+    "frequency_band",
+    "frequency_grid",
+    "grid_options",
+    "json_option",
+    "load",
+    "measures_help",
+    "one_line",
+    "output_option",
+    "parse_speeds",
+    "positive_float",
+    "ride_options",
+    "show_warning",
+    "speed_m_s",
+    "speed_option",
+    "speeds_from_options",
+    "stdout_output_option",
+    "template_option",
+    "track_help",
+    "track_option",
+    "vehicle_argument",
+    "write_csv",
+    "write_text",
+]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+MAX_SPEEDS = 100_000
+"""Most speeds a ``--speed`` list or range may expand to, unless a command says less [-]."""
+
+DEFAULT_TRACK = "ore-b176-high"
+"""Track spectrum used when ``--track`` is not given."""
 
 
 def one_line(text: str) -> str:
@@ -18,15 +83,31 @@ def one_line(text: str) -> str:
     return " ".join(text.split())
 
 
+def show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                 file: Any = None, line: str | None = None) -> None:
+    """Show a warning as one readable line, ``railride: warning: …``, on standard error.
+
+    Installed as :func:`warnings.showwarning` by :func:`railride.cli.main`; Python's raw
+    ``file:line: Category: message`` format names our source files, not the user's input.
+    """
+    click.echo(f"railride: warning: {one_line(str(message))}", err=True)
+
+
+# --- the vehicle --------------------------------------------------------------------------
+
 vehicle_argument = click.argument(
     "vehicle_file", metavar="[VEHICLE.toml]", required=False,
     type=click.Path(dir_okay=False, path_type=Path))
 
 
 def load(vehicle_file: Path | None) -> Vehicle:
-    """The vehicle from the file, or the preset "coach"."""
+    """The vehicle from the file, or the preset "coach" (the library checks it)."""
+    from railride.model.vehicle import vehicle_or_preset
+
     return vehicle_or_preset(vehicle_file)
 
+
+# --- speeds [km/h] ------------------------------------------------------------------------
 
 def positive_float(name: str, value: float, unit: str) -> float:
     """Check a positive finite command-line number; raise click.BadParameter otherwise."""
@@ -37,36 +118,17 @@ def positive_float(name: str, value: float, unit: str) -> float:
 
 
 def speed_m_s(speed_kmh: float, name: str = "--speed") -> float:
-    """A command-line speed [km/h] converted to m/s after checking it."""
+    """A command-line speed [km/h] converted to m/s.
+
+    The value is checked in km/h, as the user typed it: the library's own check would
+    report it in m/s.
+    """
+    from railride.units import kmh_to_m_s
+
     return float(kmh_to_m_s(positive_float(name, speed_kmh, "km/h")))
 
 
-def frequency_band(fmin: float, fmax: float) -> tuple[float, float]:
-    """Check --fmin/--fmax [Hz]."""
-    if not (math.isfinite(fmin) and fmin >= 0):
-        raise click.BadParameter(f"{fmin:g} Hz: expected >= 0", param_hint="'--fmin'")
-    if not math.isfinite(fmax) or fmax <= fmin:
-        raise click.BadParameter(f"{fmax:g} Hz: expected a value greater than --fmin "
-                                 f"({fmin:g} Hz)", param_hint="'--fmax'")
-    return fmin, fmax
-
-
-def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
-    """Uniform grid of ``n`` points from fmin to fmax [Hz]."""
-    frequency_band(fmin, fmax)
-    if n < 2:
-        raise click.BadParameter(f"{n}: expected at least 2 points", param_hint="'--n'")
-    return np.linspace(fmin, fmax, n)
-
-
-output_option = click.option(
-    "-o", "--output", "output", required=True,
-    type=click.Path(dir_okay=False, path_type=Path), help="File to write (must not exist).")
-force_option = click.option("--force", is_flag=True, help="Overwrite an existing output.")
-
-
-def parse_speed_list(text: str, name: str = "--speed") -> np.ndarray:
-    """Parse ``"80,160,250"`` [km/h] into speeds in m/s (each checked)."""
+def _kmh_list(text: str, name: str) -> list[float]:
     values = []
     for item in text.split(","):
         try:
@@ -74,12 +136,10 @@ def parse_speed_list(text: str, name: str = "--speed") -> np.ndarray:
         except ValueError:
             raise click.BadParameter(f"{item.strip()!r} in {text!r}: expected numbers in km/h "
                                      "separated by commas", param_hint=f"'{name}'") from None
-    return np.array([speed_m_s(v, name) for v in values])
+    return values
 
 
-def parse_speed_range(text: str, name: str = "--speeds", max_count: int = 100_000
-                      ) -> np.ndarray:
-    """Parse ``"START:STOP:STEP"`` [km/h], STOP included when on the grid, into m/s."""
+def _kmh_range(text: str, name: str, max_count: int) -> list[float]:
     try:
         start, stop, step = (float(p) for p in text.split(":"))
     except ValueError:
@@ -92,50 +152,295 @@ def parse_speed_range(text: str, name: str = "--speeds", max_count: int = 100_00
     if count > max_count:
         raise click.BadParameter(f"{text!r} gives {count} speeds: expected at most {max_count}",
                                  param_hint=f"'{name}'")
-    return np.array([speed_m_s(v, name) for v in start + step * np.arange(count)])
+    import numpy as np
+
+    return [float(v) for v in start + step * np.arange(count)]
 
 
-def parse_speeds(text: str, name: str = "--speeds", max_count: int = 100_000) -> np.ndarray:
-    """Parse either ``START:STOP:STEP`` or ``V1,V2,...`` [km/h] into speeds in m/s."""
-    if ":" in text:
-        return parse_speed_range(text, name, max_count)
-    return parse_speed_list(text, name)
+def _kmh_values(text: str, name: str, max_count: int) -> list[float]:
+    """The speeds of ``text`` [km/h], each checked positive and finite."""
+    values = _kmh_range(text, name, max_count) if ":" in text else _kmh_list(text, name)
+    return [positive_float(name, v, "km/h") for v in values]
 
 
-def speeds_from_options(speed: str | None, speeds: str | None) -> np.ndarray:
-    """Exactly one of --speed LIST and --speeds START:STOP:STEP, as speeds in m/s."""
-    if (speed is None) == (speeds is None):
-        raise click.UsageError("give exactly one of --speed KMH[,KMH...] and "
-                               "--speeds START:STOP:STEP")
-    return parse_speed_list(speed) if speed is not None else parse_speed_range(speeds)
+def parse_speeds(text: str, name: str = "--speed", max_count: int = MAX_SPEEDS) -> np.ndarray:
+    """Parse one speed, ``V1,V2,...`` or ``START:STOP:STEP`` [km/h] into speeds in m/s."""
+    import numpy as np
+
+    return np.array([speed_m_s(v, name) for v in _kmh_values(text, name, max_count)])
 
 
-def check_rtol(rtol: float) -> float:
-    """Check --rtol, a relative accuracy in (0, 1)."""
-    if not (0 < rtol < 1):
-        raise click.BadParameter(f"{rtol:g}: expected a relative accuracy in (0, 1)",
-                                 param_hint="'--rtol'")
-    return rtol
+class SpeedType(click.ParamType):
+    """The value of ``--speed``: one speed, a list or a range [km/h].
+
+    Converts to speeds in m/s (a 1-D array), or, for a command that runs at one speed
+    (``single``), to that one speed in km/h as typed.
+    """
+
+    name = "speed"
+
+    def __init__(self, *, single: bool = False, max_count: int = MAX_SPEEDS) -> None:
+        self.single = single
+        self.max_count = max_count
+
+    def get_metavar(self, param: click.Parameter, ctx: click.Context | None = None) -> str:
+        """How the help shows the value."""
+        return "KMH" if self.single else "KMH[,KMH...]|START:STOP:STEP"
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Any:
+        """Parse the text; raise click.BadParameter naming the option otherwise."""
+        if not isinstance(value, str):
+            return value  # already converted (a default given as a value)
+        name = param.opts[0] if param is not None and param.opts else "--speed"
+        if not self.single:
+            return parse_speeds(value, name, self.max_count)
+        values = _kmh_values(value, name, self.max_count)
+        if len(values) != 1:
+            command = ctx.info_name if ctx is not None else "this command"
+            raise click.BadParameter(f"{value!r} gives {len(values)} speeds: {command} runs at "
+                                     "one speed; expected one value in km/h",
+                                     param_hint=f"'{name}'")
+        return values[0]
 
 
-track_option = click.option(
-    "--track", default="ore-b176-high", show_default=True,
-    help="Track spectrum: ore-b176-high, ore-b176-low, german-low-interference, "
-         "german-high-interference, fra-1 … fra-6, or a CSV file.")
+def speed_option(*, single: bool = False, default: str | None = None,
+                 max_count: int = MAX_SPEEDS, help: str = "Speed(s) [km/h]") -> Callable[[F], F]:
+    """Decorator adding ``--speed`` (and, for several speeds, its old spelling ``--speeds``).
+
+    Parameters
+    ----------
+    single : bool
+        The command runs at one speed: ``--speed`` is required (unless ``default``) and
+        the command receives that speed in km/h as a float; a list or range of more than
+        one speed is refused.
+    default : str, optional
+        Default speeds, in the option's syntax.
+    max_count : int
+        Most speeds a list or range may expand to [-].
+    help : str
+        What the speeds are for; the accepted forms are appended.
+
+    Notes
+    -----
+    For several speeds the command receives ``speed`` and ``speeds`` (arrays in m/s, or
+    None) and calls :func:`speeds_from_options`, which insists on exactly one of them.
+    """
+    if single:
+        return click.option(  # type: ignore[return-value]
+            "--speed", type=SpeedType(single=True, max_count=max_count),
+            required=default is None, default=default, show_default=default is not None,
+            help=f"{help}: one value, e.g. 160.")
+    forms = "one value, a list 80,160,200 or a range START:STOP:STEP, e.g. 20:300:10"
+
+    def decorate(command: F) -> F:
+        command = click.option(
+            "--speeds", "speeds", type=SpeedType(max_count=max_count), default=None,
+            hidden=True, help="Old spelling of --speed, still accepted.")(command)
+        return click.option(  # type: ignore[no-any-return]
+            "--speed", "speed", type=SpeedType(max_count=max_count), default=default,
+            show_default=default is not None,
+            help=f"{help}: {forms} (--speeds, the old spelling, works too).")(command)
+
+    return decorate
 
 
-def ride_options(command: Callable[..., None]) -> Callable[..., None]:
-    """The options shared by the random-track commands: speeds, track, band, accuracy."""
-    for option in reversed((
-        click.option("--speed", help="Speed(s) [km/h], comma-separated, e.g. 80,160."),
-        click.option("--speeds", help="Speed range START:STOP:STEP [km/h], e.g. 20:300:10."),
-        track_option,
-        click.option("--fmin", type=float, default=0.0, show_default=True,
-                     help="Band start [Hz]."),
-        click.option("--fmax", type=float, default=20.0, show_default=True,
-                     help="Band end [Hz]."),
-        click.option("--rtol", type=float, default=1e-4, show_default=True,
-                     help="Relative accuracy of the RMS values [-]."),
-    )):
+def speeds_from_options(speed: np.ndarray | str | None, speeds: np.ndarray | str | None
+                        ) -> np.ndarray:
+    """Exactly one of ``--speed`` and its old spelling ``--speeds``, as speeds in m/s.
+
+    Strings are parsed as on the command line; a ``--speed`` that holds its default
+    gives way to an explicit ``--speeds``.
+    """
+    ctx = click.get_current_context(silent=True)
+    if (speed is not None and speeds is not None and ctx is not None
+            and ctx.get_parameter_source("speed") is click.core.ParameterSource.DEFAULT):
+        speed = None
+    if speed is not None and speeds is not None:
+        raise click.UsageError("give exactly one of --speed and its old spelling --speeds")
+    value, name = (speed, "--speed") if speed is not None else (speeds, "--speeds")
+    if value is None:
+        raise click.UsageError("missing --speed: give exactly one of --speed KMH[,KMH...] or "
+                               "START:STOP:STEP and its old spelling --speeds")
+    return parse_speeds(value, name) if isinstance(value, str) else value
+
+
+# --- frequencies [Hz] ---------------------------------------------------------------------
+
+def frequency_band(fmin: float, fmax: float) -> tuple[float, float]:
+    """Check --fmin/--fmax [Hz] of a grid the command line builds itself."""
+    if not (math.isfinite(fmin) and fmin >= 0):
+        raise click.BadParameter(f"{fmin:g} Hz: expected >= 0", param_hint="'--fmin'")
+    if not math.isfinite(fmax) or fmax <= fmin:
+        raise click.BadParameter(f"{fmax:g} Hz: expected a value greater than --fmin "
+                                 f"({fmin:g} Hz)", param_hint="'--fmax'")
+    return fmin, fmax
+
+
+def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
+    """Uniform grid of ``n`` points from fmin to fmax [Hz]."""
+    import numpy as np
+
+    frequency_band(fmin, fmax)
+    if n < 2:
+        raise click.BadParameter(f"{n}: expected at least 2 points", param_hint="'--n'")
+    return np.linspace(fmin, fmax, n)
+
+
+def _band_options(start_help: str, end_help: str) -> tuple[Callable[[F], F], ...]:
+    return (click.option("--fmin", type=float, default=0.0, show_default=True, help=start_help),
+            click.option("--fmax", type=float, default=20.0, show_default=True, help=end_help))
+
+
+def _apply(command: F, options: Sequence[Callable[[F], F]]) -> F:
+    for option in reversed(options):
         command = option(command)
     return command
+
+
+def grid_options(command: F) -> F:
+    """``--fmin``, ``--fmax`` and ``--n``: the uniform frequency grid of a written table."""
+    return _apply(command, (
+        *_band_options("Lowest frequency [Hz].", "Highest frequency [Hz]."),
+        click.option("--n", "n_points", type=int, default=2001, show_default=True,
+                     help="Number of frequency points."),
+    ))
+
+
+# --- track spectra and measures (the help texts come from the registries) -----------------
+
+def track_help() -> str:
+    """Help of ``--track``, built from :data:`railride.track.registry.TRACK_NAMES`."""
+    from railride.track.registry import TRACK_NAMES
+
+    return "Track spectrum: " + ", ".join(TRACK_NAMES) + ", or a CSV file."
+
+
+def track_option(command: F) -> F:
+    """``--track NAME|FILE.csv``, default :data:`DEFAULT_TRACK`."""
+    return click.option("--track", default=DEFAULT_TRACK, show_default=True,
+                        metavar="NAME|FILE.csv", help=track_help())(command)
+
+
+# >>> THE ONE PLACE where the command line's list of comfort measures comes from. <<<
+# Today's list, in the order of `railride comfort --json` (railride.pipeline.ride.MEASURES
+# plus the quantities they come with); a test checks it against that tuple. When the
+# measures registry (issue 8, item 3) lands, build MEASURE_HELP from it here instead.
+MEASURE_HELP: tuple[tuple[str, str], ...] = (
+    ("a_rms_m_s2", "RMS acceleration (eq 68) [m s⁻²]"),
+    ("a_w_rms_m_s2", "Wb-weighted RMS, EN 12299 [m s⁻²]"),
+    ("n_mv", "the paper's eq 72, 6·1.645·a_w [-]"),
+    ("a_zp95_m_s2", "95th percentile of the 5 s Wb RMS, EN 12299 [m s⁻²]"),
+    ("n_mv_en12299", "EN 12299 standard method, 6·a_ZP95, vertical only [-]"),
+    ("wz", "Sperling's index, vertical [-]"),
+    ("a_w_iso2631_m_s2", "ISO 2631-1 Wk-weighted RMS [m s⁻²]"),
+)
+"""(column or JSON key, what it is) of each comfort measure the commands report."""
+
+
+def measures_help() -> str:
+    """A help paragraph listing the comfort measures of :data:`MEASURE_HELP`."""
+    return "Measures: " + "; ".join(f"{key}: {what}" for key, what in MEASURE_HELP) + "."
+
+
+def ride_options(command: F) -> F:
+    """The options shared by the random-track commands: speeds, track, band, accuracy.
+
+    The band and the accuracy are checked by :func:`railride.pipeline.ride.ride_comfort`.
+    """
+    return _apply(command, (
+        speed_option(),
+        track_option,
+        *_band_options("Band start [Hz].", "Band end [Hz]."),
+        click.option("--rtol", type=float, default=1e-4, show_default=True,
+                     help="Relative accuracy of the RMS values [-]."),
+    ))
+
+
+# --- output -------------------------------------------------------------------------------
+
+def _dash_is_stdout(ctx: click.Context, param: click.Parameter, value: Path | None
+                    ) -> Path | None:
+    return None if value is not None and str(value) == "-" else value
+
+
+def output_option(command: F) -> F:
+    """``-o/--output FILE`` (required); ``-o -`` gives None, meaning standard output."""
+    return click.option(
+        "-o", "--output", "output", required=True, callback=_dash_is_stdout,
+        type=click.Path(dir_okay=False, allow_dash=True, path_type=Path),
+        help="File to write (must not exist); '-' for standard output.")(command)
+
+
+def stdout_output_option(command: F) -> F:
+    """``-o/--output FILE``, standard output when absent or ``-`` (the value is then None)."""
+    return click.option(
+        "-o", "--output", "output", default=None, callback=_dash_is_stdout,
+        type=click.Path(dir_okay=False, allow_dash=True, path_type=Path),
+        help="CSV file to write (must not exist); default or '-': standard output.")(command)
+
+
+def template_option(command: F) -> F:
+    """``--template FILE`` of ``railride vehicle``; ``--template -`` prints it (None)."""
+    return click.option(
+        "--template", "template", default=None, callback=_dash_is_stdout,
+        type=click.Path(dir_okay=False, allow_dash=True, path_type=Path),
+        help="Write the preset as a commented TOML file to start from ('-': standard "
+             "output).")(command)
+
+
+def write_csv(output: Path | None, header: Sequence[str], columns: Sequence[np.ndarray], *,
+              overwrite: bool = False) -> None:
+    """Write columns as :func:`railride.io.files.write_csv` does, or to standard output (None).
+
+    Standard output gets the same bytes as the file would (12 significant digits).
+    """
+    import numpy as np
+
+    from railride.io import files
+
+    if output is not None:
+        files.write_csv(output, header, columns, overwrite=overwrite)
+        return
+    import csv
+
+    from railride.errors import ParameterError
+
+    if len({len(c) for c in columns}) != 1 or len(header) != len(columns):
+        raise ParameterError("write_csv: columns must have equal lengths and match the header")
+    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    csv.writer(sys.stdout, lineterminator="\n").writerow(header)
+    np.savetxt(sys.stdout, data, fmt="%.12g", delimiter=",")
+    sys.stdout.flush()
+
+
+def write_text(output: Path | None, text: str, *, overwrite: bool = False) -> None:
+    """Write ``text`` to a file safely (:func:`railride.io.files.safe_output`) or to stdout."""
+    if output is None:
+        click.echo(text, nl=False)
+        return
+    from railride.io.files import safe_output
+
+    with safe_output(output, overwrite=overwrite) as handle:
+        handle.write(text)
+
+
+def echo_written(output: Path | None, details: str) -> None:
+    """``wrote FILE: details`` on standard output, or on standard error for ``-o -``."""
+    if output is None:
+        click.echo(f"wrote standard output: {details}", err=True)
+    else:
+        click.echo(f"wrote {output}: {details}")
+
+
+force_option = click.option("--force", is_flag=True, help="Overwrite an existing output.")
+"""``--force``: replace an existing output file."""
+
+force_folder_option = click.option(
+    "--force", is_flag=True,
+    help="Write into a non-empty folder railride did not create (deletes nothing).")
+"""``--force`` of a command that writes a folder."""
+
+json_option = click.option("--json", "as_json", is_flag=True,
+                           help="Print JSON instead of a table.")
+"""``--json``: print the table as one JSON object."""

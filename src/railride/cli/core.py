@@ -7,57 +7,52 @@ from pathlib import Path
 
 import click
 import numpy as np
+from click.core import ParameterSource
 
 from railride.cli import common
 from railride.frequency.response import partial_response
-from railride.io.files import safe_output, write_csv
 from railride.model.assembly import assemble_model, derived_parameters
 from railride.model.modal import modal_analysis
 from railride.model.vehicle import SCHEMA, preset_text
 
+__all__ = [
+    "frf", "modes", "vehicle", "COMMANDS",
+]
+
 
 @click.command()
 @common.vehicle_argument
-@click.option("--speed", type=float, required=True, help="Vehicle speed [km/h].")
-@click.option("--fmin", type=float, default=0.0, show_default=True, help="Lowest frequency [Hz].")
-@click.option("--fmax", type=float, default=20.0, show_default=True,
-              help="Highest frequency [Hz].")
-@click.option("--n", "n_points", type=int, default=2001, show_default=True,
-              help="Number of frequency points.")
+@common.speed_option(help="Vehicle speed(s) [km/h]")
+@common.grid_options
 @click.option("--x", "x_m", type=float, multiple=True,
               help="Extra abscissa from the rear end [m]; repeatable.")
 @common.output_option
 @common.force_option
-def frf(vehicle_file: Path | None, speed: float, fmin: float, fmax: float, n_points: int,
-        x_m: tuple[float, ...], output: Path, force: bool) -> None:
+def frf(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray | None,
+        fmin: float, fmax: float, n_points: int, x_m: tuple[float, ...], output: Path | None,
+        force: bool) -> None:
     """Write the carbody response functions (eqs 46, 47, 51) to a CSV file.
 
     Columns: complex displacement per unit irregularity amplitude [-], e^{iωt} convention,
     phase relative to the irregularity under the carbody centre, at the centre, above
-    the leading bogie (bogie1), the trailing bogie (bogie2) and each --x.
+    the leading bogie (bogie1), the trailing bogie (bogie2) and each --x. With more than
+    one speed, one row per (speed, frequency) and a first column speed_kmh.
     """
-    v = common.speed_m_s(speed)
+    v = common.speeds_from_options(speed, speeds)
     f = common.frequency_grid(fmin, fmax, n_points)
     vehicle = common.load(vehicle_file)
-    response = partial_response(vehicle, f).carbody(v)
-    header = ["frequency_hz"]
-    columns = [f]
-    points = [("centre", response.centre), ("bogie1", response.bogie1),
-              ("bogie2", response.bogie2)]
-    if x_m:
-        extra = response.at(np.array(x_m))
-        points += [(f"x{x:g}", extra[i]) for i, x in enumerate(x_m)]
-    for name, h in points:
-        header += [f"{name}_re", f"{name}_im"]
-        columns += [h.real, h.imag]
-    write_csv(output, header, columns, overwrite=force)
-    click.echo(f"wrote {output}: {n_points} frequencies {fmin:g}-{fmax:g} Hz at {speed:g} km/h; "
-               "carbody displacement per unit irregularity amplitude [m/m]")
+    response = partial_response(vehicle, f).carbody(v[0] if v.size == 1 else v)
+    table = response.to_table(x_m)
+    common.write_csv(output, list(table), list(table.values()), overwrite=force)
+    kmh = (",".join(f"{s * 3.6:g}" for s in v) if v.size <= 3
+           else f"{v.size} speeds {v.min() * 3.6:g}-{v.max() * 3.6:g}")
+    common.echo_written(output, f"{n_points} frequencies {fmin:g}-{fmax:g} Hz at {kmh} km/h; "
+                        "carbody displacement per unit irregularity amplitude [m/m]")
 
 
 @click.command()
 @common.vehicle_argument
-@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+@common.json_option
 def modes(vehicle_file: Path | None, as_json: bool) -> None:
     """Print the natural frequencies, damping ratios and dominant coordinates."""
     table = modal_analysis(common.load(vehicle_file))
@@ -71,31 +66,51 @@ def modes(vehicle_file: Path | None, as_json: bool) -> None:
                    f"{m.dominant_coordinate}{note}")
 
 
+_SKIPPED = frozenset({"first_bending_frequency", "first_bending_damping_ratio"})
+"""Schema keys the parameter table leaves to the derived rows (they are repeated there)."""
+
+
 @click.command()
 @common.vehicle_argument
-@click.option("--template", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the preset as a commented TOML file to start from.")
+@common.template_option
 @common.force_option
-def vehicle(vehicle_file: Path | None, template: Path | None, force: bool) -> None:
-    """Print the resolved vehicle parameters with units (or write a template)."""
-    if template is not None:
-        with safe_output(template, overwrite=force) as handle:
-            handle.write(preset_text("coach"))
-        click.echo(f"wrote {template}: the preset 'coach' as a commented vehicle file")
+@common.json_option
+def vehicle(vehicle_file: Path | None, template: Path | None, force: bool,
+            as_json: bool) -> None:
+    """Print the resolved vehicle parameters with units (or write a template).
+
+    With --json, one object: the vehicle's name, its parameters by section and the
+    derived quantities, each as {"symbol", "value", "unit"} in SI.
+    """
+    if click.get_current_context().get_parameter_source("template") is not ParameterSource.DEFAULT:
+        common.write_text(template, preset_text("coach"), overwrite=force)
+        common.echo_written(template, "the preset 'coach' as a commented vehicle file")
         return
     v = common.load(vehicle_file)
-    model = assemble_model(v)
+    parameters = {
+        section: {spec.key: (spec.symbol, getattr(getattr(v, section), spec.key), spec.unit)
+                  for spec in specs if spec.key not in _SKIPPED}
+        for section, specs in SCHEMA.items()}
+    derived = {p.key: (p.symbol, p.value, p.unit) for p in derived_parameters(assemble_model(v))}
+    if as_json:
+        def entry(row: tuple[str, float, str]) -> dict[str, object]:
+            return {"symbol": row[0], "value": float(row[1]), "unit": row[2]}
+
+        click.echo(json.dumps({
+            "vehicle": v.name,
+            "parameters": {section: {key: entry(row) for key, row in rows.items()}
+                           for section, rows in parameters.items()},
+            "derived": {key: entry(row) for key, row in derived.items()},
+        }, indent=2, ensure_ascii=False))
+        return
     click.echo(f"vehicle: {v.name}")
-    skip = {"first_bending_frequency", "first_bending_damping_ratio"}
-    for section, specs in SCHEMA.items():
+    for section, rows in parameters.items():
         click.echo(f"[{section}]")
-        for spec in specs:
-            if spec.key in skip:
-                continue
-            value = getattr(getattr(v, section), spec.key)
-            click.echo(f"  {spec.key:<24} {spec.symbol:>4} = {value:<14.6g} [{spec.unit}]")
+        for key, (symbol, value, unit) in rows.items():
+            click.echo(f"  {key:<24} {symbol:>4} = {value:<14.6g} [{unit}]")
     click.echo("[derived]")
-    for p in derived_parameters(model):
-        click.echo(f"  {p.key:<27} {p.symbol:>4} = {p.value:<14.6g} [{p.unit}]")
+    for key, (symbol, value, unit) in derived.items():
+        click.echo(f"  {key:<27} {symbol:>4} = {value:<14.6g} [{unit}]")
+
 
 COMMANDS = (frf, modes, vehicle)

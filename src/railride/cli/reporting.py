@@ -9,7 +9,11 @@ import numpy as np
 
 from railride.cli import common
 from railride.report.build import write_report
-from railride.track.registry import TRACK_NAMES
+
+__all__ = [
+    "DEFAULT_SPEEDS_KMH", "DEFAULT_RESPONSE_SPEEDS_KMH", "MAX_SPEEDS", "parse_speeds",
+    "report", "COMMANDS",
+]
 
 DEFAULT_SPEEDS_KMH = "20:300:10"
 """Default comfort sweep on the command line [km/h]."""
@@ -28,22 +32,21 @@ def parse_speeds(text: str, name: str = "--speeds") -> np.ndarray:
 
 @click.command()
 @common.vehicle_argument
-@click.option("--speeds", default=DEFAULT_SPEEDS_KMH, show_default=True,
-              help="Speeds of the comfort curves [km/h]: START:STOP:STEP or V1,V2,...")
+@common.speed_option(default=DEFAULT_SPEEDS_KMH, max_count=MAX_SPEEDS,
+                     help="Speeds of the comfort curves [km/h]")
 @click.option("--response-speeds", default=DEFAULT_RESPONSE_SPEEDS_KMH, show_default=True,
               help="Speeds of the response-function figure [km/h].")
 @click.option("--detail-speed", type=float, default=None,
               help="Speed of the Hf and acceleration-PSD figures [km/h] "
                    "(default: the median response speed).")
-@click.option("--track", default="ore-b176-high", show_default=True,
-              help="Track spectrum: " + ", ".join(TRACK_NAMES) + ", or a CSV file.")
+@common.track_option
 @click.option("-o", "--output", "output", default="railride-report", show_default=True,
               type=click.Path(file_okay=False, path_type=Path),
               help="Report folder (created; an existing one must be empty or a railride "
                    "report).")
-@click.option("--force", is_flag=True,
-              help="Write into a non-empty folder railride did not create (deletes nothing).")
-def report(vehicle_file: Path | None, speeds: str, response_speeds: str,
+@common.force_folder_option
+def report(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray | None,
+           response_speeds: str,
            detail_speed: float | None, track: str, output: Path, force: bool) -> None:
     """Write the ride report: index.html with every figure, plus PNG, SVG and CSV files.
 
@@ -52,7 +55,7 @@ def report(vehicle_file: Path | None, speeds: str, response_speeds: str,
     functions, acceleration PSDs, a_rms, N_MV (paper eq 72 and EN 12299) and Sperling's
     Wz against speed, and notes on the model's assumptions and the paper's slips.
     """
-    sweep = parse_speeds(speeds)
+    sweep = common.speeds_from_options(speed, speeds)
     responses = parse_speeds(response_speeds, "--response-speeds")
     detail = None if detail_speed is None else common.speed_m_s(detail_speed, "--detail-speed")
     vehicle = common.load(vehicle_file)

@@ -28,6 +28,10 @@ from railride.track.profile import synthesize_profile
 from railride.track.registry import track_spectrum
 from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M
 
+__all__ = [
+    "PROFILE_MARGIN_M", "simulate_command", "evaluate_command", "COMMANDS",
+]
+
 PROFILE_MARGIN_M = 1.0
 """Extra profile length beyond the axles' first and last positions [m]."""
 
@@ -48,11 +52,10 @@ def _wavelengths(text: str) -> tuple[float, float]:
 
 @click.command(name="simulate")
 @common.vehicle_argument
-@click.option("--speed", type=float, required=True, help="Vehicle speed [km/h].")
+@common.speed_option(single=True, help="Vehicle speed [km/h]")
 @click.option("--duration", "duration_s", type=float, help="Record length [s].")
 @click.option("--length", "length_m", type=float, help="Track length run over [m].")
-@click.option("--track", default="ore-b176-high", show_default=True,
-              help="Track spectrum name or CSV file.")
+@common.track_option
 @click.option("--wavelengths", default=f"{DEFAULT_WAVELENGTH_BAND_M[0]:g}:"
               f"{DEFAULT_WAVELENGTH_BAND_M[1]:g}", show_default=True,
               help="Wavelength band MIN:MAX of the synthetic profile [m].")
@@ -60,8 +63,7 @@ def _wavelengths(text: str) -> tuple[float, float]:
               help="Sampling rate [Hz].")
 @click.option("--seed", type=click.IntRange(min=0), default=None,
               help="Seed of the profile's random phases (default: drawn and printed).")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path),
-              help="CSV file to write (must not exist); default standard output.")
+@common.stdout_output_option
 @common.force_option
 def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float | None,
                      length_m: float | None, track: str, wavelengths: str, fs_hz: float,
@@ -141,7 +143,7 @@ def _fmt(value: float | None, spec: str = ".4g") -> str:
               "column [Hz].")
 @click.option("--column", "column", multiple=True, metavar="AXIS=NAME",
               help="Column of az (vertical), ax or ay; repeatable.")
-@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+@common.json_option
 def evaluate_command(file: Path, fs_hz: float | None, column: tuple[str, ...],
                      as_json: bool) -> None:
     """Comfort measures of an acceleration record (EN 12299, Sperling, ISO 2631-1).
@@ -150,8 +152,6 @@ def evaluate_command(file: Path, fs_hz: float | None, column: tuple[str, ...],
     with "time") or --fs. For a file written by 'railride simulate' the vertical column
     defaults to centre_acc_m_s2; otherwise give --column az=NAME.
     """
-    if fs_hz is not None:
-        common.positive_float("--fs", fs_hz, "Hz")
     report = evaluate_file(file, fs_hz=fs_hz, columns=_column_options(column))
     if as_json:
         click.echo(json.dumps(report.as_dict(), indent=2))
