@@ -1,22 +1,10 @@
 """The main job: a self-contained HTML report of a vehicle's vertical ride.
 
-<<<<<<< HEAD
-:func:`write_report` runs the whole pipeline of [1] for one vehicle and one track and
-writes, into one folder:
-
-- ``index.html``: every figure embedded as a PNG data URI, the tables and the notes on
-  the model and the paper's slips (docs/slips.md); no script, no external style sheet,
-  font or image, so it opens from disk with no network;
-- each figure as ``<name>.png`` and ``<name>.svg`` and the data behind it as
-  ``<name>.csv`` (one header line, every column named with its unit in brackets);
-- the tables as ``vehicle.csv``, ``modes.csv`` and ``comfort.csv``.
-=======
 Two steps, computing apart from writing:
 
 1. :func:`compute_report` runs the whole pipeline of Dumitriu [1] for one vehicle and one
    track and returns a :class:`Report`: every number, table and figure result, no file.
 2. :meth:`Report.write` renders the figures and writes, into one folder:
->>>>>>> report
 
    - ``index.html``: every figure embedded as a PNG data URI, the tables and the notes on
      the model (:mod:`railride.report.html`);

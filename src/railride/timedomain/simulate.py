@@ -1,11 +1,7 @@
 """Time-domain simulation of the vehicle running at constant speed over a track profile.
 
-<<<<<<< HEAD
-Integrates the two independent 4-DOF systems of eqs 21-22 of [1],
-=======
 The independent symmetric and antisymmetric systems of eqs 21–22 of Dumitriu [1] (4-DOF
 each in [1]; the sizes are read from the matrices),
->>>>>>> timedomain
 
     M± p̈± + C± ṗ± + K± p± = P η̇± + R η±,
 
@@ -18,59 +14,21 @@ from the equations of motion, not from differences. :func:`simulate` runs in fro
 equilibrium over :func:`default_run_in` and refuses a profile whose declared band reaches
 fs/2; :func:`simulate_axle_inputs` takes the axle inputs directly.
 
-<<<<<<< HEAD
+Each system is integrated by :mod:`railride.timedomain.integrator`; the sizes
+(coordinates per system, inputs) are read from the model's matrices, and which coordinates
+move the carbody, and how, from their names (:func:`carbody_participation`).
+
 The state space, the discretisation, the band limit and the start-up are derived in
 docs/theory.md ("Time-domain simulation"); the error model (2πf/fs)⁴/720 and its
 measurement against the frequency domain in docs/accuracy.md, section 3.
-=======
-Integration
------------
-Each system is integrated by :mod:`railride.timedomain.integrator` (exact modal
-integration of a cubic-Hermite input; state x = [p, ṗ − M⁻¹P η] so that η̇ enters only
-through the interpolant), and the carbody acceleration comes from the equations of motion
-at each sample, never from differentiating the displacement. The sizes (coordinates per
-system, inputs) are read from the model's matrices, and which coordinates move the
-carbody, and how, from their names (:func:`carbody_participation`).
-
-The only approximation is the input interpolation, of order h⁴: an input component at
-frequency f has a relative response error (2πf/fs)⁴/720 to leading order. Measured on
-the preset coach against the frequency-domain response (tests/timedomain/test_simulate.py)
-at fs = 200 Hz: 1.35e-5 at 10 Hz, 1.75e-6 at 6 Hz, below 1e-8 at 1 Hz, and 16 times less
-per halving of the step.
-
-Sampling and band
------------------
-Components of the irregularity above fs/2 are not resolved: the Hermite interpolant of
-their samples is not the component. :func:`simulate` therefore raises ParameterError when
-the profile declares a wavelength band (``profile.wavelength_band_m``, as
-:class:`railride.track.profile.TrackProfile` does) whose shortest wavelength gives
-V/λ_min ≥ fs/2. Below that, input components at f carry the error (2πf/fs)⁴/720: 0.85 %
-at fs/4 and 1.3 % at 55.6 Hz (λ = 1 m at 200 km/h) for fs = 200 Hz. No warning is given
-for that, because the carbody response there is attenuated by orders of magnitude by the
-suspension and the geometric filtering; raise fs_hz if the short waves matter. Profiles
-without a declared band are not checked.
-
-Start-up transient
-------------------
-:func:`simulate` starts from the static equilibrium under the first input sample and runs
-in over the track behind the start position for ``run_in_s`` before t = 0 (default:
-:func:`default_run_in`, the time for the slowest mode's transient to decay by a factor
-1e8, i.e. ln(1e8)/σ_min ≈ 18.4 slowest decay times). :func:`simulate_axle_inputs` starts
-from the static equilibrium under its first sample, without run-in.
->>>>>>> timedomain
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-<<<<<<< HEAD
    vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
    vol. 8, no. 4, pp. 24-31, 2015.
 .. [2] M. Hochbruck and A. Ostermann, "Exponential integrators," Acta Numerica, vol. 19,
    pp. 209-286, 2010.
-=======
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
->>>>>>> timedomain
 """
 
 from __future__ import annotations
