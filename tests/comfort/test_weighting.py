@@ -8,12 +8,14 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy import signal as sps
 
-from railride.comfort.weighting import (
-    WEIGHTING_NAMES,
-    analog_weighting,
+from railride.comfort.digital_weighting import (
     digital_weighting,
     digital_weighting_error,
     minimum_sample_rate_hz,
+)
+from railride.comfort.weighting import (
+    WEIGHTING_NAMES,
+    analog_weighting,
     weighting_magnitude_squared,
     weighting_response,
 )

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from railride.comfort import digital_weighting as dw
 from railride.comfort import weighting as wt
 from railride.errors import DataFileError, ParameterError
 from railride.io import records as measured
@@ -67,7 +68,7 @@ def test_old_path_was_worse_at_200hz():
     # the brief's premise: without oversampling Wb at 200 Hz is ~2 dB off at 20 Hz; the
     # sine test above would have failed on it
     f = np.array([20.0])
-    direct = abs(wt.digital_weighting("wb", 200.0).response(f)[0]
+    direct = abs(dw.digital_weighting("wb", 200.0).response(f)[0]
                  / wt.weighting_response("wb", f)[0])
     assert abs(20 * np.log10(direct)) > 1.0
 

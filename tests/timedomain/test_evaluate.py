@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from railride.comfort import digital_weighting as dw
 from railride.comfort import measures as comfort
 from railride.comfort import weighting as wt
 from railride.errors import ParameterError
@@ -36,7 +37,7 @@ def sperling_b_vertical(f: float) -> float:
 def test_sinusoid_weighted_rms_nmvz_and_aw():
     amp, f0 = 0.5, 2.0                      # 10 whole cycles per 5 s window
     res = evaluate.evaluate_acceleration(sine(amp, f0, 100.0), FS)
-    wb_digital = np.abs(wt.digital_weighting("wb", FS).response(np.array([f0])))[0]
+    wb_digital = np.abs(dw.digital_weighting("wb", FS).response(np.array([f0])))[0]
     wb_analog = np.abs(wt.weighting_response("wb", np.array([f0])))[0]
     wk_analog = np.abs(wt.weighting_response("wk", np.array([f0])))[0]
     assert res.n_windows == 20

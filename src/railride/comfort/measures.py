@@ -3,7 +3,7 @@
 Every function takes a frequency grid ``frequency_hz`` [Hz] (ascending, 1-D) and a one-sided
 acceleration PSD ``psd`` [(m s⁻²)² Hz⁻¹] on it, with variance = ∫₀^∞ psd df, and an
 optional leading batch axis: ``psd`` may have shape (..., n_freq). Integrals are trapezoid
-sums on the given grid, so the caller controls the resolution.
+sums on the given grid (:mod:`railride.comfort.spectral`), so the caller controls the resolution.
 
 PSD convention. The paper [1] writes the variance as (1/π)∫₀^∞ G(ω) dω (eq 68). Since
 dω = 2π df, (1/π)∫G dω = ∫ 2·G df, so the one-sided PSD in Hz used here is
@@ -16,58 +16,15 @@ Measures implemented
   quantile of the *instantaneous* weighted acceleration of a Gaussian process.
 * :func:`window_rms_p95` / :func:`window_rms_p95_gamma` and :func:`mean_comfort_standard` —
   the EN 12299 definition [2]: the 95th percentile of consecutive 5 s RMS values, estimated
-  from the PSD (DESIGN.md slip 5; the two are never substituted for each other).
+  from the PSD (DESIGN.md slip 5; the two are never substituted for each other). The
+  distribution of the window mean square is computed by
+  :mod:`railride.comfort.window_quantile` (derivation, numerics and accuracy there).
+* :func:`n_mvz_from_a_zp95` and :func:`n_mv_from_p95` — the EN 12299 indices from the
+  percentiles, shared by the PSD and the record evaluation.
 * :func:`comfort_verdict` — the EN 12299 comfort scale.
 * :func:`sperling_index` — Sperling's Wz [3], [4] in its spectral (PSD) form.
 * :func:`iso2631_weighted_rms` — ISO 2631-1 a_w with Wk [5].
 
-Distribution of the 5 s mean square (derivation)
-------------------------------------------------
-Let y(t) be the weighted acceleration, a stationary zero-mean Gaussian process with
-one-sided PSD G(f) and autocovariance R(τ) = ∫₀^∞ G(f) cos(2πfτ) df. Over one window
-[0, T] the Karhunen-Loève expansion y(t) = Σₖ sqrt(λₖ) ξₖ φₖ(t), with (λₖ, φₖ) the
-eigenpairs of the covariance operator (Rφ)(t) = ∫₀^T R(t − s) φ(s) ds and ξₖ iid N(0, 1),
-gives, by orthonormality of the φₖ,
-
-    m = (1/T) ∫₀^T y² dt = Σₖ (λₖ/T) ξₖ²,
-
-a weighted sum of independent χ²(1) variables; E[m] = Σλₖ/T = R(0) = σ² and
-var[m] = 2Σλₖ²/T². The EN 12299 a_P95 is the 95th percentile of the RMS values of many
-consecutive windows; for a stationary ergodic process the empirical percentile converges to
-the 0.95 quantile of the distribution of *one* window's sqrt(m) (windows need not be long
-compared with the correlation time, and neighbouring windows may be correlated: that only
-slows the convergence, it does not bias the limit). Hence a_P95 = sqrt(q₀.₉₅(m)).
-
-Numerics (:func:`window_rms_p95`):
-
-1. Eigenvalues by Nyström discretisation of R on a midpoint grid of n nodes on [0, T]
-   (:func:`karhunen_loeve_eigenvalues`); the matrix h·R(tᵢ − tⱼ) is symmetric Toeplitz and
-   therefore centrosymmetric, so it splits into two half-size symmetric problems. Its
-   eigenvalues are exactly the KL eigenvalues of the window mean square of the process
-   sampled at 1/h, and the trace Σλ = T·σ² is reproduced exactly.
-2. n is chosen from the bandwidth: the kernel is the part of G below f_L = n/(4T), so the
-   sampling rate n/T is four times the highest frequency kept (no aliasing). n is the
-   smallest even number ≥ 4·f₉₉·T (f₉₉: frequency below which all but 10⁻⁴ of the variance
-   lies), clipped to [32, 256]. Content above f_L (only when the cap is hit) is treated as
-   broad band: mean ∫G df and variance ∫G² df / T (the long-window Szegő limit).
-3. The largest 40 eigenvalues are kept exactly; the rest and the part above f_L are lumped
-   into one gamma variable with the same mean and variance (moment matching of a sum of
-   many small terms).
-4. The quantile: a Lugannani-Rice saddle-point solve [6] gives a starting value and the
-   saddle point s₀; it is refined by three Newton steps on the exact inversion integral
-   (Gil-Pelaez / Imhof [7] type) P(m > x) = (1/2πi)∫ M(s) e^{−sx} ds/s, M the moment
-   generating function, taken along the parabola s(t) = s₀ + κt² + it. The parabola meets
-   the real axis only at s₀, so no singularity (s = 0, s = T/(2λₖ)) is crossed, and
-   e^{−sx} makes the integrand decay like e^{−κxt²} without the oscillation of Imhof's
-   real-line integral; the trapezoid rule (200 nodes) then converges exponentially.
-
-Accuracy (measured in tests/test_comfort.py): against closed-form gamma and χ² quantiles the
-inversion agrees to round-off (< 1e-10 relative); the Ornstein-Uhlenbeck KL eigenvalues
-are reproduced to 4e-5 (n = 256, error ∝ 1/n); doubling the Nyström cap changes a_P95 by
-< 1e-3 (2e-5 for a 1.2 Hz + 9 Hz spectrum, 2e-3 with a cap of 128); Monte Carlo of 20 000
-exactly simulated windows agrees within 4 binomial standard errors. Cost: about 3 ms per
-spectrum at n = 256 (1.2 ms of it the two 128×128 eigenvalue problems), vectorised over
-the batch axis; lower ``max_nodes`` to trade accuracy for speed.
 
 References
 ----------
@@ -87,7 +44,6 @@ References
 .. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables",
    Biometrika 48 (1961) 419-426.
 """
-
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -100,7 +56,35 @@ from scipy import stats
 
 from railride.comfort import constants as cc
 from railride.comfort import weighting as _weighting
+from railride.comfort import window_quantile as wq
+from railride.comfort.spectral import (
+    check_probability,
+    check_psd_grid,
+    check_window_s,
+    trapezoid_weights,
+)
 from railride.errors import ParameterError, describe
+
+__all__ = [
+    "P95_METHODS",
+    "SPERLING_DIRECTIONS",
+    "MeanComfort",
+    "P95Method",
+    "SperlingDirection",
+    "WeightingSpec",
+    "comfort_verdict",
+    "iso2631_weighted_rms",
+    "mean_comfort_standard",
+    "n_mv_from_p95",
+    "n_mvz_from_a_zp95",
+    "nmv_gaussian_quantile",
+    "sperling_from_weighted_mean_square",
+    "sperling_index",
+    "weighted_rms",
+    "window_rms_p95",
+    "window_rms_p95_gamma",
+]
+
 
 WeightingSpec = str | Callable[[np.ndarray], ArrayLike] | None
 """A weighting: a name known to :mod:`railride.comfort.weighting`, a callable returning the
@@ -112,39 +96,8 @@ P95_METHODS: tuple[str, ...] = ("karhunen_loeve", "gamma")
 SperlingDirection = Literal["vertical", "lateral"]
 SPERLING_DIRECTIONS: tuple[str, ...] = ("vertical", "lateral")
 
-_MIN_NODES = 32
-_MAX_NODES = 256
-_KEPT_EIGENVALUES = 40
-_BAND_FRACTION = 1e-4
-_CONTOUR_STEP = 0.1
-_CONTOUR_NODES = 200
-_BATCH_CHUNK = 32
-
 
 # --------------------------------------------------------------------------- helpers
-def _check_grid(frequency_hz: ArrayLike, psd: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    f = np.asarray(frequency_hz, dtype=float)
-    if f.ndim != 1 or f.size < 2:
-        raise ParameterError(
-            f"frequency_hz must be a 1-D array of at least 2 frequencies [Hz]; "
-            f"got shape {f.shape}")
-    if not np.all(np.isfinite(f)) or f[0] < 0.0 or np.any(np.diff(f) <= 0.0):
-        raise ParameterError(
-            f"frequency_hz must be finite, >= 0 and strictly ascending [Hz]; got "
-            f"{describe(f)}")
-    try:
-        p = np.asarray(psd, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"psd must be numeric [(m/s^2)^2/Hz]; got {describe(psd)}") from exc
-    if p.ndim < 1 or p.shape[-1] != f.size:
-        raise ParameterError(
-            f"psd must have shape (..., {f.size}) to match frequency_hz; got {p.shape}")
-    if not np.all(np.isfinite(p)) or np.any(p < 0.0):
-        raise ParameterError(
-            f"psd must be finite and >= 0 [(m/s^2)^2/Hz]; got {describe(p)}")
-    return f, p
-
-
 def _weighting_power(weighting: WeightingSpec, frequency_hz: np.ndarray) -> np.ndarray:
     """|W(f)|² of a weighting given by name, callable or None [-]."""
     if weighting is None:
@@ -163,34 +116,12 @@ def _weighting_power(weighting: WeightingSpec, frequency_hz: np.ndarray) -> np.n
         f"weighting must be a weighting name, a callable or None; got {describe(weighting)}")
 
 
-def _trapezoid_weights(f: np.ndarray) -> np.ndarray:
-    """Weights w with Σ wⱼ gⱼ = trapezoid integral of g on the grid f [Hz]."""
-    d = np.diff(f)
-    w = np.zeros_like(f)
-    w[:-1] += d / 2.0
-    w[1:] += d / 2.0
-    return w
-
-
-def _check_probability(probability: float) -> float:
-    p = float(probability)
-    if not 0.0 < p < 1.0:
-        raise ParameterError(f"probability must lie in (0, 1); got {describe(probability)}")
-    return p
-
-
-def _check_window(window_s: float) -> float:
-    t = float(window_s)
-    if not np.isfinite(t) or t <= 0.0:
-        raise ParameterError(
-            f"window_s must be a finite duration > 0 [s]; got {describe(window_s)}")
-    return t
-
 
 def _weighted_psd(frequency_hz: ArrayLike, psd: ArrayLike,
                   weighting: WeightingSpec) -> tuple[np.ndarray, np.ndarray]:
-    f, p = _check_grid(frequency_hz, psd)
+    f, p = check_psd_grid(frequency_hz, psd)
     return f, p * _weighting_power(weighting, f)
+
 
 
 # --------------------------------------------------------------------------- RMS, eq 72
@@ -217,7 +148,7 @@ def weighted_rms(frequency_hz: ArrayLike, psd: ArrayLike, weighting: WeightingSp
     .. [1] M. Dumitriu, J. Eng. Sci. Technol. Review 8(4) (2015) 24-31, eq 68.
     """
     f, g = _weighted_psd(frequency_hz, psd, weighting)
-    return np.sqrt(g @ _trapezoid_weights(f))
+    return np.sqrt(g @ trapezoid_weights(f))
 
 
 def nmv_gaussian_quantile(a_w_rms: ArrayLike) -> np.ndarray:
@@ -247,179 +178,71 @@ def nmv_gaussian_quantile(a_w_rms: ArrayLike) -> np.ndarray:
     return cc.EN12299_NMV_FACTOR * stats.norm.ppf(cc.GAUSSIAN_QUANTILE_PROBABILITY) * a
 
 
-# --------------------------------------------------------------------------- KL eigenvalues
-def _choose_nodes(f: np.ndarray, g: np.ndarray, window_s: float,
-                  max_nodes: int = _MAX_NODES) -> int:
-    cum = np.cumsum(g * _trapezoid_weights(f), axis=-1)
-    total = cum[..., -1:]
-    idx = np.argmax(cum >= (1.0 - _BAND_FRACTION) * total, axis=-1)
-    f_band = float(np.max(f[idx])) if idx.size else float(f[-1])
-    n = int(np.ceil(4.0 * f_band * window_s))
-    n += n % 2
-    return int(np.clip(n, _MIN_NODES, max(max_nodes, _MIN_NODES)))
+def n_mvz_from_a_zp95(a_zp95: ArrayLike) -> np.ndarray:
+    """EN 12299 partial vertical index N_MVZ = 6·a_ZP95 (clause 5.2 of [1]).
 
-
-def _nystrom(f: np.ndarray, g: np.ndarray, window_s: float,
-             n_nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Nyström eigenvalues of the part of g below f_L = n/(4T), plus that part's split.
-
-    Returns (eigenvalues descending (..., n) [(m s⁻²)² s], variance above f_L [(m s⁻²)²],
-    ∫_{f>f_L} g² df [(m s⁻²)⁴ Hz⁻¹]).
-    """
-    h = window_s / n_nodes
-    f_low = n_nodes / (4.0 * window_s)
-    w = _trapezoid_weights(f)
-    low = f <= f_low
-    lags = h * np.arange(n_nodes)
-    cos = np.cos(2.0 * np.pi * np.outer(f[low], lags))
-    r = (g[..., low] * w[low]) @ cos                         # R_L(kh), (..., n)
-    var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
-    sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
-    m = n_nodes // 2
-    i = np.arange(m)
-    toeplitz_index = np.abs(i[:, None] - i[None, :])              # A[:m, :m]
-    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]          # A[:m, m:]·J
-    flat = (h * r).reshape(-1, n_nodes)
-    lam = np.empty(flat.shape)
-    for start in range(0, flat.shape[0], _BATCH_CHUNK):          # bounded memory per chunk
-        chunk = flat[start : start + _BATCH_CHUNK]
-        toeplitz, hankel = chunk[:, toeplitz_index], chunk[:, hankel_index]
-        lam[start : start + _BATCH_CHUNK] = np.concatenate(
-            [np.linalg.eigvalsh(toeplitz + hankel), np.linalg.eigvalsh(toeplitz - hankel)],
-            axis=-1)
-    lam = -np.sort(-np.clip(lam, 0.0, None), axis=-1).reshape(r.shape)
-    return lam, var_high, sq_high
-
-
-def karhunen_loeve_eigenvalues(frequency_hz: ArrayLike, psd: ArrayLike, window_s: float,
-                               n_nodes: int | None = None) -> np.ndarray:
-    """Eigenvalues λₖ of the covariance operator of a stationary process on [0, T].
-
-    Nyström (midpoint) discretisation of ∫₀^T R(t − s) φ(s) ds = λ φ(t), with
-    R(τ) = ∫₀^∞ psd(f) cos(2πfτ) df; only the part of ``psd`` below n/(4T) enters (see the
-    module docstring). The window mean square is m = Σ (λₖ/T) ξₖ², ξₖ iid N(0, 1).
+    The one place this product is written: the PSD estimate, the record evaluation and
+    the pipeline call it.
 
     Parameters
     ----------
-    frequency_hz : array_like
-        Ascending frequency grid, shape (n_freq,) [Hz].
-    psd : array_like
-        One-sided PSD of the (already weighted) process, shape (..., n_freq)
-        [(m s⁻²)² Hz⁻¹].
-    window_s : float
-        Window length T [s].
-    n_nodes : int, optional
-        Number of Nyström nodes (even, >= 2); chosen from the bandwidth when omitted.
+    a_zp95 : array_like
+        95th percentile of the 5 s RMS of the Wb-weighted vertical acceleration [m s⁻²].
 
     Returns
     -------
     numpy.ndarray
-        Eigenvalues in descending order, shape (..., n_nodes) [(m s⁻²)² s].
+        N_MVZ [-].
+
+    References
+    ----------
+    .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
     """
-    f, g = _check_grid(frequency_hz, psd)
-    t = _check_window(window_s)
-    if n_nodes is None:
-        n_nodes = _choose_nodes(f, g, t)
-    elif int(n_nodes) != n_nodes or n_nodes < 2 or n_nodes % 2:
-        raise ParameterError(f"n_nodes must be an even integer >= 2; got {describe(n_nodes)}")
-    return _nystrom(f, g, t, int(n_nodes))[0]
+    return cc.EN12299_NMV_FACTOR * np.asarray(a_zp95, dtype=float)
 
 
-# --------------------------------------------------------------------------- quantile
-def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Terms of m: weights aₖ = 2λₖ/T and powers pₖ of (1 − aₖs)^(−pₖ), plus a shift.
+def n_mv_from_p95(a_xp95: ArrayLike, a_yp95: ArrayLike, a_zp95: ArrayLike) -> np.ndarray:
+    """EN 12299 mean comfort N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²) (clause 5.2 of [1]).
 
-    The last column is the gamma variable lumping the small eigenvalues and the band above
-    the Nyström limit (shape p = μ²/v, scale a = v/μ; the first two cumulants are exact).
+    Parameters
+    ----------
+    a_xp95, a_yp95 : array_like
+        95th percentiles of the 5 s RMS of the Wd-weighted longitudinal and lateral
+        accelerations [m s⁻²].
+    a_zp95 : array_like
+        The same for the Wb-weighted vertical acceleration [m s⁻²].
+
+    Returns
+    -------
+    numpy.ndarray
+        N_MV [-].
+
+    References
+    ----------
+    .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
     """
-    lam, var_high, sq_high = _nystrom(f, g, window_s, _choose_nodes(f, g, window_s, max_nodes))
-    k = min(_KEPT_EIGENVALUES, lam.shape[-1])
-    kept, rest = lam[..., :k], lam[..., k:]
-    mu = rest.sum(axis=-1) / window_s + var_high
-    var = 2.0 * (rest**2).sum(axis=-1) / window_s**2 + sq_high / window_s
-    ok = (mu > 0.0) & (var > 1e-300)
-    shape = np.where(ok, mu**2 / np.where(ok, var, 1.0), 0.0)
-    scale = np.where(ok, var / np.where(ok, mu, 1.0), 0.0)
-    shift = np.where(ok, 0.0, mu)
-    a = np.concatenate([2.0 * kept / window_s, scale[..., None]], axis=-1)
-    p = np.concatenate([np.full(kept.shape, 0.5), shape[..., None]], axis=-1)
-    return a, p, shift
-
-
-def _cgf(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Cumulant generating function K(s) = −Σ p log(1 − a s) and its two derivatives."""
-    z = 1.0 - a * s[..., None]
-    k0 = -(p * np.log(z)).sum(axis=-1)
-    k1 = (p * a / z).sum(axis=-1)
-    k2 = (p * a**2 / z**2).sum(axis=-1)
-    return k0, k1, k2
-
-
-def _lugannani_rice_tail(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Saddle-point approximation of P(m > K'(s)) for s > 0 [6]."""
-    k0, k1, k2 = _cgf(s, a, p)
-    w = np.sqrt(np.clip(2.0 * (s * k1 - k0), 0.0, None))
-    v = s * np.sqrt(k2)
-    return stats.norm.sf(w) + stats.norm.pdf(w) * (1.0 / v - 1.0 / w)
-
-
-def _quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) -> np.ndarray:
-    """Quantile of Σ aⱼ·Γⱼ, Γⱼ ~ Gamma(shape pⱼ, scale 1) independent, batch (...).
-
-    An eigenvalue term (λ/T)·χ²(1) is a = 2λ/T, p = 1/2 (χ²(1)/2 ~ Gamma(1/2, 1)).
-    """
-    a_max = a.max(axis=-1)
-    tail = 1.0 - probability
-    # 1. Saddle-point (Lugannani-Rice) solve for s in (0, 1/a_max) by bisection on u = s·a_max.
-    lo = np.zeros(a_max.shape)
-    hi = np.ones(a_max.shape)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        above = _lugannani_rice_tail(mid / a_max, a, p) > tail
-        lo = np.where(above, mid, lo)
-        hi = np.where(above, hi, mid)
-    c = 0.5 * (lo + hi) / a_max
-    _, x, k2 = _cgf(c, a, p)
-    # 2. Exact inversion on the parabola s(t) = c + κt² + it through the saddle point:
-    #    P(m > x) = (1/π)∫₀^∞ Im[M(s) e^{−sx} s'(t)/s] dt. It meets the real axis only at c,
-    #    so no singularity (at 0 or at 1/aⱼ) is crossed, and e^{−sx} decays like
-    #    e^{−κxt²}: the trapezoid rule then converges exponentially.
-    tau0 = 1.0 / np.sqrt(k2)
-    gap = 1.0 / a_max - c
-    kappa = np.minimum(0.5 / (x * tau0**2), 0.25 / gap)
-    t = tau0[..., None] * (_CONTOUR_STEP * np.arange(_CONTOUR_NODES))     # (..., nt)
-    s = c[..., None] + kappa[..., None] * t**2 + 1j * t
-    ds = 2.0 * kappa[..., None] * t + 1j
-    log_m = -(p[..., None, :] * np.log(1.0 - a[..., None, :] * s[..., None])).sum(axis=-1)
-    weight = np.full(t.shape, _CONTOUR_STEP) * tau0[..., None] / np.pi
-    weight[..., 0] *= 0.5
-    for _ in range(3):
-        e = np.exp(log_m - s * x[..., None]) * ds
-        sf = ((e / s).imag * weight).sum(axis=-1)
-        pdf = (e.imag * weight).sum(axis=-1)
-        x = x + (sf - tail) / pdf
-    return x
-
+    ax, ay, az = (np.asarray(v, dtype=float) for v in (a_xp95, a_yp95, a_zp95))
+    return cc.EN12299_NMV_FACTOR * np.sqrt(ax**2 + ay**2 + az**2)
 
 def _check_p95_inputs(frequency_hz: ArrayLike, psd: ArrayLike, weighting: WeightingSpec,
                       window_s: float, probability: float
                       ) -> tuple[np.ndarray, np.ndarray, float, float]:
     f, g = _weighted_psd(frequency_hz, psd, weighting)
-    return f, g, _check_window(window_s), _check_probability(probability)
+    return f, g, check_window_s(window_s), check_probability(probability)
 
 
 def window_rms_p95(frequency_hz: ArrayLike, psd: ArrayLike, weighting: WeightingSpec, *,
                    window_s: float = cc.EN12299_WINDOW_S,
                    probability: float = cc.EN12299_PERCENTILE / 100.0,
-                   max_nodes: int = _MAX_NODES) -> np.ndarray:
+                   max_nodes: int = wq.MAX_NODES) -> np.ndarray:
     """EN 12299 a_P95 from a PSD: quantile of the RMS over one window (clause 5.2 of [1]).
 
     The 95th percentile of consecutive 5 s RMS values of the weighted acceleration is, for
     a stationary Gaussian process, the 0.95 quantile of sqrt(m) with m the mean square over
     one window; m is a weighted sum of χ²(1) variables with the Karhunen-Loève eigenvalues
-    as weights. See the module docstring for the derivation, the numerics (Nyström
-    eigenvalues, saddle-point start, exact contour inversion [2], [3]) and their accuracy.
+    as weights. See :mod:`railride.comfort.window_quantile` for the derivation, the
+    numerics (Nyström eigenvalues, saddle-point start, exact contour inversion [2], [3])
+    and their accuracy.
 
     Parameters
     ----------
@@ -449,16 +272,7 @@ def window_rms_p95(frequency_hz: ArrayLike, psd: ArrayLike, weighting: Weighting
     .. [3] J. P. Imhof, Biometrika 48 (1961) 419-426.
     """
     f, g, t, prob = _check_p95_inputs(frequency_hz, psd, weighting, window_s, probability)
-    var = g @ _trapezoid_weights(f)
-    out = np.zeros(var.shape)
-    live = var > 0.0
-    if np.any(live):
-        if int(max_nodes) != max_nodes or max_nodes < _MIN_NODES:
-            raise ParameterError(f"max_nodes must be an integer >= {_MIN_NODES}; got "
-                                 f"{describe(max_nodes)}")
-        a, p, shift = _lumped_terms(f, g[live], t, int(max_nodes))
-        out[live] = np.sqrt(_quadratic_form_quantile(a, p, prob) + shift)
-    return out
+    return wq.window_rms_quantile(f, g, t, prob, max_nodes)
 
 
 def window_rms_p95_gamma(frequency_hz: ArrayLike, psd: ArrayLike, weighting: WeightingSpec, *,
@@ -469,7 +283,7 @@ def window_rms_p95_gamma(frequency_hz: ArrayLike, psd: ArrayLike, weighting: Wei
     The window mean square m is replaced by a gamma variable with its exact mean σ² and
     variance var[m] = (2/T²)∫₀^T∫₀^T R(t − s)² dt ds (evaluated on the same Nyström grid as
     :func:`window_rms_p95`, no eigen-decomposition); a_P95 = sqrt(q_p). Cheaper but
-    approximate: tests/test_comfort.py measures its deviation from the exact quantile.
+    approximate: tests/comfort/test_comfort.py measures its deviation from the exact quantile.
 
     Parameters
     ----------
@@ -495,21 +309,7 @@ def window_rms_p95_gamma(frequency_hz: ArrayLike, psd: ArrayLike, weighting: Wei
        components", Biometrics Bulletin 2 (1946) 110-114.
     """
     f, g, t, prob = _check_p95_inputs(frequency_hz, psd, weighting, window_s, probability)
-    n = _choose_nodes(f, g, t)
-    h = t / n
-    f_low = n / (4.0 * t)
-    w = _trapezoid_weights(f)
-    low = f <= f_low
-    r = (g[..., low] * w[low]) @ np.cos(2.0 * np.pi * np.outer(f[low], h * np.arange(n)))
-    mult = np.concatenate([[n], 2.0 * (n - np.arange(1, n))])
-    var_m = 2.0 * h**2 * (r**2 @ mult) / t**2 + (g[..., ~low] ** 2 * w[~low]).sum(-1) / t
-    mean = g @ w
-    out = np.zeros(mean.shape)
-    live = (mean > 0.0) & (var_m > 0.0)
-    shape = mean[live] ** 2 / var_m[live]
-    out[live] = np.sqrt(stats.gamma.ppf(prob, shape, scale=var_m[live] / mean[live]))
-    out[(mean > 0.0) & ~live] = np.sqrt(mean[(mean > 0.0) & ~live])
-    return out
+    return wq.window_rms_quantile_gamma(f, g, t, prob)
 
 
 # --------------------------------------------------------------------------- N_MV, scale
@@ -591,8 +391,8 @@ def mean_comfort_standard(frequency_hz: ArrayLike, psd_z: ArrayLike, *,
         if ax.shape != az.shape or ay.shape != az.shape:
             raise ParameterError(f"psd_x, psd_y and psd_z must have the same shape; got "
                                  f"{np.shape(psd_x)}, {np.shape(psd_y)}, {np.shape(psd_z)}")
-        n_mv = cc.EN12299_NMV_FACTOR * np.sqrt(ax**2 + ay**2 + az**2)
-    return MeanComfort(n_mvz=cc.EN12299_NMV_FACTOR * az, n_mv=n_mv, a_zp95_m_s2=az,
+        n_mv = n_mv_from_p95(ax, ay, az)
+    return MeanComfort(n_mvz=n_mvz_from_a_zp95(az), n_mv=n_mv, a_zp95_m_s2=az,
                        a_xp95_m_s2=ax, a_yp95_m_s2=ay, method=method)
 
 

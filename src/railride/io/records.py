@@ -45,7 +45,7 @@ from typing import Any, Literal, get_args
 import numpy as np
 
 from railride.comfort import constants as cc
-from railride.comfort import weighting
+from railride.comfort import digital_weighting as digital
 from railride.errors import DataFileError, ParameterError, describe
 from railride.timedomain.evaluate import EvaluationResult, evaluate_acceleration
 
@@ -404,7 +404,7 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
                                 "expected an acceleration column")
     arrays = {axis: record.column(name) for axis, name in chosen.items()}
     fs = record.fs_hz
-    fs_min = max(weighting.minimum_sample_rate_hz(w) for w in ("wb", "wd", "wk"))
+    fs_min = max(digital.minimum_sample_rate_hz(w) for w in ("wb", "wd", "wk"))
     if fs < fs_min:
         source = (f"from column {record.time_column!r}" if record.time_column else "given")
         raise DataFileError(

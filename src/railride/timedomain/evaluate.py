@@ -3,9 +3,10 @@
 The time-domain counterpart of :mod:`railride.comfort.measures`, for measured or simulated records:
 
 * EN 12299 mean comfort, standard method [1]: the acceleration is weighted with the
-  digital Wb (z) or Wd (x, y) of :func:`railride.comfort.weighting.digital_weighting` (causal
-  filtering from rest) on the record oversampled as described below; the RMS is taken
-  over consecutive, non-overlapping 5 s windows (round(5·fs) samples of the record each,
+  digital Wb (z) or Wd (x, y) of
+  :func:`railride.comfort.digital_weighting.digital_weighting` (causal filtering from
+  rest) on the record oversampled as described below; the RMS is taken over
+  consecutive, non-overlapping 5 s windows (round(5·fs) samples of the record each,
   i.e. m·round(5·fs) samples of the oversampled signal; a trailing incomplete window is
   discarded); a_P95 per axis is
   the 95th percentile of those values with numpy's default *linear* interpolation between
@@ -17,14 +18,15 @@ The time-domain counterpart of :mod:`railride.comfort.measures`, for measured or
   summed: Wz = (2·Σ B² G Δf)^0.15 with G in (cm s⁻²)² Hz⁻¹.
 * ISO 2631-1 a_w [5]: RMS of the Wk-weighted vertical acceleration over the whole record.
 
-The sampling rate must satisfy :func:`railride.comfort.weighting.minimum_sample_rate_hz`
+The sampling rate must satisfy :func:`railride.comfort.digital_weighting.minimum_sample_rate_hz`
 (100 Hz for Wb, Wd, Wk): ParameterError otherwise.
 
 Accurate weighting at any sampling rate (:func:`weight_signal`)
 ---------------------------------------------------------------
-The bilinear-transform filters of :func:`railride.comfort.weighting.digital_weighting` are only
-accurate well below Nyquist: at fs = 200 Hz the digital Wb is off by 0.16 dB at 5 Hz and
-~2 dB at 20 Hz. The time-domain weighting therefore runs at ``weighting_rate_hz`` or
+The bilinear-transform filters of
+:func:`railride.comfort.digital_weighting.digital_weighting` are only accurate well below
+Nyquist: at fs = 200 Hz the digital Wb is off by 0.16 dB at 5 Hz and ~2 dB at 20 Hz.
+The time-domain weighting therefore runs at ``weighting_rate_hz`` or
 above (default 1000 Hz): the record is first oversampled by the smallest integer factor
 m = ceil(weighting_rate_hz/fs) with :func:`scipy.signal.resample_poly` (polyphase FIR,
 Kaiser window β = 5, 20·m + 1 taps at the high rate, zero phase), the weighting is
@@ -86,6 +88,7 @@ from numpy.typing import ArrayLike
 from scipy.signal import firwin, resample_poly
 
 from railride.comfort import constants as cc
+from railride.comfort import digital_weighting as digital
 from railride.comfort import weighting
 from railride.comfort.measures import sperling_from_weighted_mean_square
 from railride.errors import ParameterError, describe
@@ -227,7 +230,8 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
     signal : numpy.ndarray
         Uniformly sampled acceleration, 1-D, finite [m s⁻²].
     fs_hz : float
-        Sampling rate, at least :func:`railride.comfort.weighting.minimum_sample_rate_hz` [Hz].
+        Sampling rate, at least
+        :func:`railride.comfort.digital_weighting.minimum_sample_rate_hz` [Hz].
     name : str
         Weighting name of :mod:`railride.comfort.weighting` ("wb", "wd", "wk", ...).
     weighting_rate_hz : float, optional
@@ -243,7 +247,7 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
     ParameterError
         If fs_hz is below the weighting's minimum sample rate.
     """
-    fs_min = weighting.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
+    fs_min = digital.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
     if fs_hz < fs_min:
         raise ParameterError(
             f"fs_hz: got {fs_hz!r} Hz, too low for weighting {name!r}; expected fs_hz >= "
@@ -260,7 +264,7 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
         else:
             padded = signal
         x = resample_poly(padded, m, 1)[pad * m: (pad + signal.size) * m]
-    return weighting.digital_weighting(name, fs_hz * m).apply(x)  # type: ignore[arg-type]
+    return digital.digital_weighting(name, fs_hz * m).apply(x)  # type: ignore[arg-type]
 
 
 def effective_weighting_response(name: str, fs_hz: float, frequency_hz: ArrayLike,
@@ -294,7 +298,7 @@ def effective_weighting_response(name: str, fs_hz: float, frequency_hz: ArrayLik
         raise ParameterError(f"frequency_hz must lie in [0, fs/2 = {0.5 * fs_hz:g}] Hz; got "
                              f"{describe(f)}")
     m = oversampling_factor(fs_hz, weighting_rate_hz)
-    h = weighting.digital_weighting(name, fs_hz * m).response(f)  # type: ignore[arg-type]
+    h = digital.digital_weighting(name, fs_hz * m).response(f)  # type: ignore[arg-type]
     if m > 1:
         taps = firwin(20 * m + 1, 1.0 / m, window=("kaiser", 5.0))
         lag = np.arange(taps.size) - 10 * m
@@ -406,7 +410,8 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
     az : array_like
         Vertical acceleration, uniformly sampled, 1-D, at least 5 s long [m s⁻²].
     fs_hz : float
-        Sampling rate, at least 100 Hz (:func:`railride.comfort.weighting.minimum_sample_rate_hz`)
+        Sampling rate, at least 100 Hz
+        (:func:`railride.comfort.digital_weighting.minimum_sample_rate_hz`)
         [Hz].
     ax, ay : array_like, optional
         Longitudinal and lateral accelerations of the same length; both or neither

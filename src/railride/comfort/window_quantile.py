@@ -1,0 +1,350 @@
+"""Window-quantile engine: the distribution of a Gaussian process's mean square over a window.
+
+The EN 12299 a_P95 of a stationary Gaussian process (95th percentile of consecutive 5 s
+RMS values) is the 0.95 quantile of the RMS over *one* window. This module computes that
+quantile from the one-sided PSD of the (already weighted) process; the comfort measures
+(:func:`railride.comfort.measures.window_rms_p95`) apply the weighting and call it.
+
+Public API
+----------
+* :func:`karhunen_loeve_eigenvalues` — eigenvalues of the covariance operator on [0, T].
+* :func:`quadratic_form_quantile` — quantile of Σ aⱼ·Γⱼ, Γⱼ ~ Gamma(pⱼ, 1) independent.
+* :func:`window_rms_quantile` — quantile of the window RMS from a PSD (exact distribution).
+* :func:`window_rms_quantile_gamma` — the same with a moment-matched gamma distribution.
+
+Distribution of the 5 s mean square (derivation)
+------------------------------------------------
+Let y(t) be the weighted acceleration, a stationary zero-mean Gaussian process with
+one-sided PSD G(f) and autocovariance R(τ) = ∫₀^∞ G(f) cos(2πfτ) df. Over one window
+[0, T] the Karhunen-Loève expansion y(t) = Σₖ sqrt(λₖ) ξₖ φₖ(t), with (λₖ, φₖ) the
+eigenpairs of the covariance operator (Rφ)(t) = ∫₀^T R(t − s) φ(s) ds and ξₖ iid N(0, 1),
+gives, by orthonormality of the φₖ,
+
+    m = (1/T) ∫₀^T y² dt = Σₖ (λₖ/T) ξₖ²,
+
+a weighted sum of independent χ²(1) variables; E[m] = Σλₖ/T = R(0) = σ² and
+var[m] = 2Σλₖ²/T². The EN 12299 a_P95 is the 95th percentile of the RMS values of many
+consecutive windows; for a stationary ergodic process the empirical percentile converges to
+the 0.95 quantile of the distribution of *one* window's sqrt(m) (windows need not be long
+compared with the correlation time, and neighbouring windows may be correlated: that only
+slows the convergence, it does not bias the limit). Hence a_P95 = sqrt(q₀.₉₅(m)).
+
+Numerics (:func:`window_rms_quantile`):
+
+1. Eigenvalues by Nyström discretisation of R on a midpoint grid of n nodes on [0, T]
+   (:func:`karhunen_loeve_eigenvalues`); the matrix h·R(tᵢ − tⱼ) is symmetric Toeplitz and
+   therefore centrosymmetric, so it splits into two half-size symmetric problems. Its
+   eigenvalues are exactly the KL eigenvalues of the window mean square of the process
+   sampled at 1/h, and the trace Σλ = T·σ² is reproduced exactly.
+2. n is chosen from the bandwidth: the kernel is the part of G below f_L = n/(4T), so the
+   sampling rate n/T is four times the highest frequency kept (no aliasing). n is the
+   smallest even number ≥ 4·f₉₉·T (f₉₉: frequency below which all but 10⁻⁴ of the variance
+   lies), clipped to [32, 256]. Content above f_L (only when the cap is hit) is treated as
+   broad band: mean ∫G df and variance ∫G² df / T (the long-window Szegő limit).
+3. The largest 40 eigenvalues are kept exactly; the rest and the part above f_L are lumped
+   into one gamma variable with the same mean and variance (moment matching of a sum of
+   many small terms).
+4. The quantile: a Lugannani-Rice saddle-point solve [6] gives a starting value and the
+   saddle point s₀; it is refined by three Newton steps on the exact inversion integral
+   (Gil-Pelaez / Imhof [7] type) P(m > x) = (1/2πi)∫ M(s) e^{−sx} ds/s, M the moment
+   generating function, taken along the parabola s(t) = s₀ + κt² + it. The parabola meets
+   the real axis only at s₀, so no singularity (s = 0, s = T/(2λₖ)) is crossed, and
+   e^{−sx} makes the integrand decay like e^{−κxt²} without the oscillation of Imhof's
+   real-line integral; the trapezoid rule (200 nodes) then converges exponentially.
+
+Accuracy (measured in tests/comfort/test_window_quantile.py and test_comfort.py): against
+closed-form gamma and χ² quantiles the inversion agrees to round-off (< 1e-10 relative);
+the Ornstein-Uhlenbeck KL eigenvalues are reproduced to 4e-5 (n = 256, error ∝ 1/n);
+doubling the Nyström cap changes a_P95 by < 1e-3 (2e-5 for a 1.2 Hz + 9 Hz spectrum, 2e-3
+with a cap of 128); Monte Carlo of 20 000 exactly simulated windows agrees within 4
+binomial standard errors. Cost: about 3 ms per spectrum at n = 256 (1.2 ms of it the two
+128×128 eigenvalue problems), vectorised over the batch axis; lower ``max_nodes`` to trade
+accuracy for speed.
+
+References
+----------
+.. [1] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
+   and evaluation", CEN, 2009, clause 5.2.
+.. [2] H. L. Van Trees, "Detection, Estimation and Modulation Theory, Part I", Wiley,
+   1968, sect. 3.4 (Karhunen-Loève expansion).
+.. [6] R. Lugannani and S. Rice, "Saddle point approximation for the distribution of the
+   sum of independent random variables", Adv. Appl. Probab. 12 (1980) 475-490.
+.. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables",
+   Biometrika 48 (1961) 419-426.
+.. [8] F. E. Satterthwaite, "An approximate distribution of estimates of variance
+   components", Biometrics Bulletin 2 (1946) 110-114.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import stats
+
+from railride.comfort.spectral import (
+    check_probability,
+    check_psd_grid,
+    check_window_s,
+    trapezoid_weights,
+)
+from railride.errors import ParameterError, describe
+
+__all__ = [
+    "MAX_NODES",
+    "MIN_NODES",
+    "karhunen_loeve_eigenvalues",
+    "quadratic_form_quantile",
+    "window_rms_quantile",
+    "window_rms_quantile_gamma",
+]
+
+MIN_NODES = 32
+"""Smallest Nyström size [-]."""
+
+MAX_NODES = 256
+"""Default cap on the Nyström size (resolves the kernel to 12.8 Hz for T = 5 s) [-]."""
+
+_KEPT_EIGENVALUES = 40
+_BAND_FRACTION = 1e-4
+_CONTOUR_STEP = 0.1
+_CONTOUR_NODES = 200
+_BATCH_CHUNK = 32
+
+# --------------------------------------------------------------------------- KL eigenvalues
+def _choose_nodes(f: np.ndarray, g: np.ndarray, window_s: float,
+                  max_nodes: int = MAX_NODES) -> int:
+    cum = np.cumsum(g * trapezoid_weights(f), axis=-1)
+    total = cum[..., -1:]
+    idx = np.argmax(cum >= (1.0 - _BAND_FRACTION) * total, axis=-1)
+    f_band = float(np.max(f[idx])) if idx.size else float(f[-1])
+    n = int(np.ceil(4.0 * f_band * window_s))
+    n += n % 2
+    return int(np.clip(n, MIN_NODES, max(max_nodes, MIN_NODES)))
+
+
+def _nystrom(f: np.ndarray, g: np.ndarray, window_s: float,
+             n_nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nyström eigenvalues of the part of g below f_L = n/(4T), plus that part's split.
+
+    Returns (eigenvalues descending (..., n) [(m s⁻²)² s], variance above f_L [(m s⁻²)²],
+    ∫_{f>f_L} g² df [(m s⁻²)⁴ Hz⁻¹]).
+    """
+    h = window_s / n_nodes
+    f_low = n_nodes / (4.0 * window_s)
+    w = trapezoid_weights(f)
+    low = f <= f_low
+    lags = h * np.arange(n_nodes)
+    cos = np.cos(2.0 * np.pi * np.outer(f[low], lags))
+    r = (g[..., low] * w[low]) @ cos                         # R_L(kh), (..., n)
+    var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
+    sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
+    m = n_nodes // 2
+    i = np.arange(m)
+    toeplitz_index = np.abs(i[:, None] - i[None, :])              # A[:m, :m]
+    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]          # A[:m, m:]·J
+    flat = (h * r).reshape(-1, n_nodes)
+    lam = np.empty(flat.shape)
+    for start in range(0, flat.shape[0], _BATCH_CHUNK):          # bounded memory per chunk
+        chunk = flat[start : start + _BATCH_CHUNK]
+        toeplitz, hankel = chunk[:, toeplitz_index], chunk[:, hankel_index]
+        lam[start : start + _BATCH_CHUNK] = np.concatenate(
+            [np.linalg.eigvalsh(toeplitz + hankel), np.linalg.eigvalsh(toeplitz - hankel)],
+            axis=-1)
+    lam = -np.sort(-np.clip(lam, 0.0, None), axis=-1).reshape(r.shape)
+    return lam, var_high, sq_high
+
+
+def karhunen_loeve_eigenvalues(frequency_hz: ArrayLike, psd: ArrayLike, window_s: float,
+                               n_nodes: int | None = None) -> np.ndarray:
+    """Eigenvalues λₖ of the covariance operator of a stationary process on [0, T].
+
+    Nyström (midpoint) discretisation of ∫₀^T R(t − s) φ(s) ds = λ φ(t), with
+    R(τ) = ∫₀^∞ psd(f) cos(2πfτ) df; only the part of ``psd`` below n/(4T) enters (see the
+    module docstring). The window mean square is m = Σ (λₖ/T) ξₖ², ξₖ iid N(0, 1).
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Ascending frequency grid, shape (n_freq,) [Hz].
+    psd : array_like
+        One-sided PSD of the (already weighted) process, shape (..., n_freq)
+        [(m s⁻²)² Hz⁻¹].
+    window_s : float
+        Window length T [s].
+    n_nodes : int, optional
+        Number of Nyström nodes (even, >= 2); chosen from the bandwidth when omitted.
+
+    Returns
+    -------
+    numpy.ndarray
+        Eigenvalues in descending order, shape (..., n_nodes) [(m s⁻²)² s].
+    """
+    f, g = check_psd_grid(frequency_hz, psd)
+    t = check_window_s(window_s)
+    if n_nodes is None:
+        n_nodes = _choose_nodes(f, g, t)
+    elif int(n_nodes) != n_nodes or n_nodes < 2 or n_nodes % 2:
+        raise ParameterError(f"n_nodes must be an even integer >= 2; got {describe(n_nodes)}")
+    return _nystrom(f, g, t, int(n_nodes))[0]
+
+
+# --------------------------------------------------------------------------- quantile
+def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Terms of m: weights aₖ = 2λₖ/T and powers pₖ of (1 − aₖs)^(−pₖ), plus a shift.
+
+    The last column is the gamma variable lumping the small eigenvalues and the band above
+    the Nyström limit (shape p = μ²/v, scale a = v/μ; the first two cumulants are exact).
+    """
+    lam, var_high, sq_high = _nystrom(f, g, window_s, _choose_nodes(f, g, window_s, max_nodes))
+    k = min(_KEPT_EIGENVALUES, lam.shape[-1])
+    kept, rest = lam[..., :k], lam[..., k:]
+    mu = rest.sum(axis=-1) / window_s + var_high
+    var = 2.0 * (rest**2).sum(axis=-1) / window_s**2 + sq_high / window_s
+    ok = (mu > 0.0) & (var > 1e-300)
+    shape = np.where(ok, mu**2 / np.where(ok, var, 1.0), 0.0)
+    scale = np.where(ok, var / np.where(ok, mu, 1.0), 0.0)
+    shift = np.where(ok, 0.0, mu)
+    a = np.concatenate([2.0 * kept / window_s, scale[..., None]], axis=-1)
+    p = np.concatenate([np.full(kept.shape, 0.5), shape[..., None]], axis=-1)
+    return a, p, shift
+
+
+def _cgf(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Cumulant generating function K(s) = −Σ p log(1 − a s) and its two derivatives."""
+    z = 1.0 - a * s[..., None]
+    k0 = -(p * np.log(z)).sum(axis=-1)
+    k1 = (p * a / z).sum(axis=-1)
+    k2 = (p * a**2 / z**2).sum(axis=-1)
+    return k0, k1, k2
+
+
+def _lugannani_rice_tail(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Saddle-point approximation of P(m > K'(s)) for s > 0 [6]."""
+    k0, k1, k2 = _cgf(s, a, p)
+    w = np.sqrt(np.clip(2.0 * (s * k1 - k0), 0.0, None))
+    v = s * np.sqrt(k2)
+    return stats.norm.sf(w) + stats.norm.pdf(w) * (1.0 / v - 1.0 / w)
+
+
+def quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) -> np.ndarray:
+    """Quantile of Σ aⱼ·Γⱼ, Γⱼ ~ Gamma(shape pⱼ, scale 1) independent, batch (...).
+
+    An eigenvalue term (λ/T)·χ²(1) is a = 2λ/T, p = 1/2 (χ²(1)/2 ~ Gamma(1/2, 1)).
+    """
+    a_max = a.max(axis=-1)
+    tail = 1.0 - probability
+    # 1. Saddle-point (Lugannani-Rice) solve for s in (0, 1/a_max) by bisection on u = s·a_max.
+    lo = np.zeros(a_max.shape)
+    hi = np.ones(a_max.shape)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        above = _lugannani_rice_tail(mid / a_max, a, p) > tail
+        lo = np.where(above, mid, lo)
+        hi = np.where(above, hi, mid)
+    c = 0.5 * (lo + hi) / a_max
+    _, x, k2 = _cgf(c, a, p)
+    # 2. Exact inversion on the parabola s(t) = c + κt² + it through the saddle point:
+    #    P(m > x) = (1/π)∫₀^∞ Im[M(s) e^{−sx} s'(t)/s] dt. It meets the real axis only at c,
+    #    so no singularity (at 0 or at 1/aⱼ) is crossed, and e^{−sx} decays like
+    #    e^{−κxt²}: the trapezoid rule then converges exponentially.
+    tau0 = 1.0 / np.sqrt(k2)
+    gap = 1.0 / a_max - c
+    kappa = np.minimum(0.5 / (x * tau0**2), 0.25 / gap)
+    t = tau0[..., None] * (_CONTOUR_STEP * np.arange(_CONTOUR_NODES))     # (..., nt)
+    s = c[..., None] + kappa[..., None] * t**2 + 1j * t
+    ds = 2.0 * kappa[..., None] * t + 1j
+    log_m = -(p[..., None, :] * np.log(1.0 - a[..., None, :] * s[..., None])).sum(axis=-1)
+    weight = np.full(t.shape, _CONTOUR_STEP) * tau0[..., None] / np.pi
+    weight[..., 0] *= 0.5
+    for _ in range(3):
+        e = np.exp(log_m - s * x[..., None]) * ds
+        sf = ((e / s).imag * weight).sum(axis=-1)
+        pdf = (e.imag * weight).sum(axis=-1)
+        x = x + (sf - tail) / pdf
+    return x
+
+
+def window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window_s: float,
+                        probability: float, max_nodes: int = MAX_NODES) -> np.ndarray:
+    """Quantile of the RMS over one window of a stationary Gaussian process (exact law).
+
+    sqrt(q_p(m)) with m = (1/T)∫₀^T y² dt = Σ (λₖ/T) ξₖ² (module notes: Nyström
+    eigenvalues, saddle-point start [6], exact contour inversion [7]).
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Ascending frequency grid, shape (n_freq,) [Hz].
+    weighted_psd : array_like
+        One-sided PSD of the (already weighted) process, shape (..., n_freq)
+        [(m s⁻²)² Hz⁻¹].
+    window_s : float
+        Window length T [s].
+    probability : float
+        Probability of the quantile, in (0, 1) [-].
+    max_nodes : int, optional
+        Cap on the Nyström size (the cost grows as its cube) [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        The quantile of the window RMS, shape (...) [m s⁻²]; 0 where the variance is 0.
+    """
+    f, g = check_psd_grid(frequency_hz, weighted_psd)
+    t, prob = check_window_s(window_s), check_probability(probability)
+    var = g @ trapezoid_weights(f)
+    out = np.zeros(var.shape)
+    live = var > 0.0
+    if np.any(live):
+        if int(max_nodes) != max_nodes or max_nodes < MIN_NODES:
+            raise ParameterError(f"max_nodes must be an integer >= {MIN_NODES}; got "
+                                 f"{describe(max_nodes)}")
+        a, p, shift = _lumped_terms(f, g[live], t, int(max_nodes))
+        out[live] = np.sqrt(quadratic_form_quantile(a, p, prob) + shift)
+    return out
+
+
+def window_rms_quantile_gamma(frequency_hz: ArrayLike, weighted_psd: ArrayLike,
+                              window_s: float, probability: float) -> np.ndarray:
+    """Moment-matched (Satterthwaite [8]) quantile of the RMS over one window.
+
+    m is replaced by a gamma variable with its exact mean σ² and variance
+    var[m] = (2/T²)∫₀^T∫₀^T R(t − s)² dt ds, evaluated on the Nyström grid of
+    :func:`window_rms_quantile` without an eigen-decomposition.
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Ascending frequency grid, shape (n_freq,) [Hz].
+    weighted_psd : array_like
+        One-sided PSD of the (already weighted) process, shape (..., n_freq)
+        [(m s⁻²)² Hz⁻¹].
+    window_s : float
+        Window length T [s].
+    probability : float
+        Probability of the quantile, in (0, 1) [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Approximate quantile of the window RMS, shape (...) [m s⁻²].
+    """
+    f, g = check_psd_grid(frequency_hz, weighted_psd)
+    t, prob = check_window_s(window_s), check_probability(probability)
+    n = _choose_nodes(f, g, t)
+    h = t / n
+    f_low = n / (4.0 * t)
+    w = trapezoid_weights(f)
+    low = f <= f_low
+    r = (g[..., low] * w[low]) @ np.cos(2.0 * np.pi * np.outer(f[low], h * np.arange(n)))
+    mult = np.concatenate([[n], 2.0 * (n - np.arange(1, n))])
+    var_m = 2.0 * h**2 * (r**2 @ mult) / t**2 + (g[..., ~low] ** 2 * w[~low]).sum(-1) / t
+    mean = g @ w
+    out = np.zeros(mean.shape)
+    live = (mean > 0.0) & (var_m > 0.0)
+    shape = mean[live] ** 2 / var_m[live]
+    out[live] = np.sqrt(stats.gamma.ppf(prob, shape, scale=var_m[live] / mean[live]))
+    out[(mean > 0.0) & ~live] = np.sqrt(mean[(mean > 0.0) & ~live])
+    return out
+
