@@ -47,7 +47,12 @@ import numpy as np
 from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
 from railride.errors import DataFileError, ParameterError, describe
+from railride.io.files import write_csv
 from railride.timedomain.evaluate import EvaluationResult, evaluate_acceleration
+
+__all__ = ["AXES", "FS_AGREEMENT_TOLERANCE", "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN",
+           "TIME_UNIFORMITY_TOLERANCE", "AccelerationRecord", "Axis", "FileEvaluation",
+           "evaluate_file", "read_acceleration_csv"]
 
 Axis = Literal["az", "ax", "ay"]
 AXES: tuple[str, ...] = get_args(Axis)
@@ -340,6 +345,31 @@ class FileEvaluation:
         out.update(file=str(self.path), columns=dict(self.columns),
                    time_column=self.record.time_column, n_samples=self.record.n_samples)
         return out
+
+    def to_table(self) -> dict[str, np.ndarray]:
+        """One-row table of the measures (:meth:`EvaluationResult.to_table`) plus n_samples.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Columns of length 1 [unit in the column name].
+        """
+        table = self.result.to_table()
+        table["n_samples"] = np.array([float(self.record.n_samples)])
+        return table
+
+    def to_csv(self, path: str | Path, *, overwrite: bool = False) -> None:
+        """Write :meth:`to_table` as CSV (:func:`railride.io.files.write_csv`, %.12g).
+
+        Parameters
+        ----------
+        path : str or Path
+            Output file; must not exist unless ``overwrite``.
+        overwrite : bool, optional
+            Replace an existing file.
+        """
+        table = self.to_table()
+        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
 
 
 def _check_columns(columns: Mapping[str, str] | None) -> dict[str, str]:

@@ -36,28 +36,34 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 from tqdm.auto import tqdm
 
-from railride.comfort import constants as cc
 from railride.comfort import measures as comfort
+from railride.comfort import registry
 from railride.comfort.weighting import weighting_magnitude_squared
 from railride.errors import AccuracyWarning, ParameterError, describe
 from railride.frequency import quadrature as integration
 from railride.frequency.geometric_filter import check_speed
 from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
 from railride.frequency.response import PartialResponse, partial_response
+from railride.io.files import write_csv
 from railride.model.assembly import VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
+__all__ = ["MAX_POINTS", "MEASURES", "MIN_POINTS", "POINTS_PER_PERIOD", "Measure", "RideComfort",
+           "ride_comfort"]
+
 Measure = Literal["a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631"]
-MEASURES: tuple[str, ...] = ("a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631")
-"""The measures :func:`ride_comfort` can compute (all by default)."""
+MEASURES: tuple[str, ...] = registry.RIDE_SELECTORS
+"""The ``measures=`` options of :func:`ride_comfort` (all by default); each computes the
+measures of :mod:`railride.comfort.registry` that list it as a selector."""
 
 POINTS_PER_PERIOD = 16
 """Initial grid: points per period of the geometric-filter oscillation |Hf|² [-]."""
@@ -68,18 +74,16 @@ MIN_POINTS = 257
 MAX_POINTS = 2**17 + 1
 """Largest grid before giving up with an AccuracyWarning [-]."""
 
-# Weightings whose mean squares are integrated, per measure: None = unweighted.
-_WEIGHTS_OF: dict[str, tuple[str | None, ...]] = {
-    "a_rms": (None,), "n_mv": ("wb",), "n_mv_en12299": ("wb",),
-    "wz": ("sperling_vertical",), "a_w_iso2631": ("wk",),
-}
 
 
 @dataclass(frozen=True)
 class RideComfort:
     """Ride-comfort measures at every speed and reference point.
 
-    Arrays have shape (n_speeds, n_points); a measure not asked for is NaN.
+    Arrays have shape (n_speeds, n_points); a measure not asked for is NaN. The measure
+    fields carry the canonical names of :mod:`railride.comfort.registry`; the names of
+    railride 0.1 (``a_w_rms_m_s2``, ``n_mv``, ``n_mv_en12299``) remain as read-only
+    aliases.
 
     Attributes
     ----------
@@ -88,21 +92,21 @@ class RideComfort:
     band_hz : tuple of float
         Integration band [Hz].
     speed_m_s : numpy.ndarray
-        Speeds (n_speeds,) [m/s].
+        Speeds (n_speeds,) [m s⁻¹].
     x_m : numpy.ndarray
         Abscissae of the points from the rear end (n_points,) [m].
     point_names : tuple of str
         "centre", "bogie1" (leading), "bogie2", then "x<m>" for extra points.
     a_rms_m_s2 : numpy.ndarray
         RMS vertical acceleration, eq 68 of [1] [m s⁻²].
-    a_w_rms_m_s2 : numpy.ndarray
+    a_wb_rms_m_s2 : numpy.ndarray
         RMS of the Wa·Wb-weighted acceleration (EN 12299 Wb, eqs 70–71) [m s⁻²].
-    n_mv : numpy.ndarray
+    n_mv_eq72 : numpy.ndarray
         The paper's comfort index, Gaussian-quantile form of eq 72: 6·1.645·a_w [-].
     a_zp95_m_s2 : numpy.ndarray
         EN 12299 a_ZP95 estimated from the PSD (95th percentile of 5 s RMS) [m s⁻²].
-    n_mv_en12299 : numpy.ndarray
-        EN 12299 standard method, vertical only: 6·a_ZP95 [-].
+    n_mvz : numpy.ndarray
+        EN 12299 standard method, vertical only: N_MVZ = 6·a_ZP95 [-].
     wz : numpy.ndarray
         Sperling's ride index, vertical [-].
     a_w_iso2631_m_s2 : numpy.ndarray
@@ -113,6 +117,8 @@ class RideComfort:
         Estimated relative error of the RMS-type values, per speed (n_speeds,) [-].
     n_frequencies : numpy.ndarray
         Grid size used per speed (n_speeds,) [-].
+    measures : tuple of str
+        The ``measures=`` options computed.
     """
 
     vehicle_name: str
@@ -122,10 +128,10 @@ class RideComfort:
     x_m: np.ndarray
     point_names: tuple[str, ...]
     a_rms_m_s2: np.ndarray
-    a_w_rms_m_s2: np.ndarray
-    n_mv: np.ndarray
+    a_wb_rms_m_s2: np.ndarray
+    n_mv_eq72: np.ndarray
     a_zp95_m_s2: np.ndarray
-    n_mv_en12299: np.ndarray
+    n_mvz: np.ndarray
     wz: np.ndarray
     a_w_iso2631_m_s2: np.ndarray
     rtol: float
@@ -133,33 +139,112 @@ class RideComfort:
     n_frequencies: np.ndarray
     measures: tuple[str, ...] = field(default=MEASURES)
 
+    @property
+    def a_w_rms_m_s2(self) -> np.ndarray:
+        """Alias of :attr:`a_wb_rms_m_s2` (railride 0.1 name) [m s⁻²]."""
+        return self.a_wb_rms_m_s2
+
+    @property
+    def n_mv(self) -> np.ndarray:
+        """Alias of :attr:`n_mv_eq72` (railride 0.1 name) [-]."""
+        return self.n_mv_eq72
+
+    @property
+    def n_mv_en12299(self) -> np.ndarray:
+        """Alias of :attr:`n_mvz` (railride 0.1 name) [-]."""
+        return self.n_mvz
+
+    def value(self, name: str) -> np.ndarray:
+        """A measure by canonical name or ride alias, shape (n_speeds, n_points).
+
+        Parameters
+        ----------
+        name : str
+            E.g. ``"n_mvz"`` or its alias ``"n_mv_en12299"``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The values [unit of the measure].
+        """
+        m = registry.measure(name, "ride")
+        if m not in registry.ride_measures():
+            raise ParameterError(f"measure = {name!r}: not computed by ride_comfort; expected "
+                                 "one of " + ", ".join(r.name for r in registry.ride_measures()))
+        return np.asarray(getattr(self, m.name))
+
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready structure (speeds in km/h, as on the command line)."""
+        """JSON-ready structure (speeds in km/h, as on the command line).
+
+        Per point: ``x_m``, every measure under its railride 0.1 key (the verdict
+        ``comfort_en12299`` after N_MVZ), then the canonical names that differ from those
+        keys (:mod:`railride.comfort.registry`).
+        """
         def num(value: float) -> float | None:
             return None if not math.isfinite(value) else float(value)
 
+        ride = registry.ride_measures()
         results = []
         for i, v in enumerate(self.speed_m_s):
             points = {}
             for j, name in enumerate(self.point_names):
-                points[name] = {
-                    "x_m": float(self.x_m[j]),
-                    "a_rms_m_s2": num(self.a_rms_m_s2[i, j]),
-                    "a_w_rms_m_s2": num(self.a_w_rms_m_s2[i, j]),
-                    "n_mv": num(self.n_mv[i, j]),
-                    "a_zp95_m_s2": num(self.a_zp95_m_s2[i, j]),
-                    "n_mv_en12299": num(self.n_mv_en12299[i, j]),
-                    "comfort_en12299": (comfort.comfort_verdict(self.n_mv_en12299[i, j])
-                                        if math.isfinite(self.n_mv_en12299[i, j]) else None),
-                    "wz": num(self.wz[i, j]),
-                    "a_w_iso2631_m_s2": num(self.a_w_iso2631_m_s2[i, j]),
-                }
+                point: dict[str, Any] = {"x_m": float(self.x_m[j])}
+                for m in ride:
+                    point[m.key("ride")] = num(getattr(self, m.name)[i, j])
+                    if m.name == "n_mvz":
+                        n = self.n_mvz[i, j]
+                        point["comfort_en12299"] = (comfort.comfort_verdict(n)
+                                                    if math.isfinite(n) else None)
+                for m in ride:
+                    if m.key("ride") != m.name:
+                        point[m.name] = num(getattr(self, m.name)[i, j])
+                points[name] = point
             results.append({"speed_kmh": float(v * 3.6), "points": points,
                             "error_estimate": float(self.error_estimate[i]),
                             "n_frequencies": int(self.n_frequencies[i])})
         return {"vehicle": self.vehicle_name, "track": self.track_name,
                 "band_hz": [float(self.band_hz[0]), float(self.band_hz[1])],
                 "rtol": self.rtol, "results": results}
+
+    def to_table(self, *, legacy_names: bool = False) -> dict[str, np.ndarray]:
+        """Long-format table: one row per (speed, point), columns named with their units.
+
+        Columns ``speed_kmh``, ``point_x_m``, then every measure of
+        :func:`railride.comfort.registry.ride_measures` under its canonical name (or its
+        railride 0.1 name with ``legacy_names``).
+
+        Parameters
+        ----------
+        legacy_names : bool, optional
+            Use the 0.1 column names (``a_w_rms_m_s2``, ``n_mv``, ``n_mv_en12299``).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Equal-length columns in order [unit in the column name].
+        """
+        n_speeds, n_points = self.a_rms_m_s2.shape
+        table = {"speed_kmh": np.repeat(self.speed_m_s * 3.6, n_points),
+                 "point_x_m": np.tile(self.x_m, n_speeds)}
+        for m in registry.ride_measures():
+            table[m.key("ride") if legacy_names else m.name] = getattr(self, m.name).ravel()
+        return table
+
+    def to_csv(self, path: str | Path, *, overwrite: bool = False,
+               legacy_names: bool = False) -> None:
+        """Write :meth:`to_table` as CSV (:func:`railride.io.files.write_csv`, %.12g).
+
+        Parameters
+        ----------
+        path : str or Path
+            Output file; must not exist unless ``overwrite``.
+        overwrite : bool, optional
+            Replace an existing file.
+        legacy_names : bool, optional
+            As in :meth:`to_table`.
+        """
+        table = self.to_table(legacy_names=legacy_names)
+        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
 
 
 def _check_band(band_hz: Sequence[float]) -> tuple[float, float]:
@@ -260,7 +345,10 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     if unknown or not measures:
         raise ParameterError(f"measures = {describe(list(measures))}: expected a non-empty "
                              f"subset of {list(MEASURES)}")
-    weights = sorted({w for m in measures for w in _WEIGHTS_OF[m]}, key=str)
+    wanted = registry.ride_measures(list(measures))
+    # the PSD forms' inputs: one integrated mean square per weighting (None = unweighted)
+    weights = sorted({m.weighting for m in wanted if m.kind != "derived"}, key=str)
+    quantiles = [m for m in wanted if m.kind == "window_p95"]
     track_wavenumber_warning(spectrum, band, speeds)
 
     vehicle_ = model.vehicle
@@ -270,7 +358,7 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     grid = _NestedGrid(model, band, int(level.min()))
     extra = np.atleast_1d(np.asarray(x_m, dtype=float))
     npts = 3 + extra.size
-    p95 = np.full((speeds.size, npts), np.nan)
+    p95 = {m.name: np.full((speeds.size, npts), np.nan) for m in quantiles}
     weight_cache: dict[int, np.ndarray] = {}
     labels: dict[str, object] = {}
 
@@ -286,17 +374,17 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
         return (weight_cache[lvl][None, :, None, :] * acc[:, None]).reshape(
             cases.size, len(weights) * npts, f.size)
 
-    def en12299(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
-        # y holds |W|²·PSD per (weighting, point); the Wb block is already weighted.
-        block = weights.index("wb")
-        weighted = y[:, block * npts:(block + 1) * npts]
-        p95[cases] = comfort.window_rms_p95(f, weighted, None)
+    def window_quantiles(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
+        # y holds |W|²·PSD per (weighting, point), on the converged grid of each case.
+        for m in quantiles:
+            block = weights.index(m.weighting)
+            p95[m.name][cases] = m.from_weighted_psd(f, y[:, block * npts:(block + 1) * npts])
 
     bar = tqdm(total=speeds.size, disable=None if progress else True, unit="speed",
                desc="ride comfort")
     result = integration.integrate_band(
         integrand, level, band, rtol=2 * rtol, max_level=max_level,
-        on_converged=en12299 if "n_mv_en12299" in measures else None,
+        on_converged=window_quantiles if quantiles else None,
         on_progress=bar.update)
     bar.close()
     err = 0.5 * result.rel_error  # relative error of an RMS value is half that of its square
@@ -311,20 +399,18 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     used = result.n_points
     x_all, names = labels["x"], labels["names"]
 
-    def sq(w: str | None) -> np.ndarray:
-        return np.sqrt(ms[w]) if w in ms else np.full((speeds.size, npts), np.nan)
-
-    a_w = sq("wb")
+    values: dict[str, np.ndarray] = {}
+    for m in wanted:                   # registry order: sources before derived measures
+        if m.kind == "mean_square":
+            values[m.name] = m.from_mean_square(ms[m.weighting])
+        elif m.kind == "window_p95":
+            values[m.name] = p95[m.name]
+        else:
+            values[m.name] = m.formula(*(values[src] for src in m.sources))
     nan = np.full((speeds.size, npts), np.nan)
     return RideComfort(
         vehicle_name=vehicle_.name, track_name=spectrum.name, band_hz=band,
         speed_m_s=speeds, x_m=np.asarray(x_all), point_names=tuple(names),
-        a_rms_m_s2=sq(None) if "a_rms" in measures else nan,
-        a_w_rms_m_s2=a_w if {"n_mv", "n_mv_en12299"} & set(measures) else nan,
-        n_mv=comfort.nmv_gaussian_quantile(np.nan_to_num(a_w)) if "n_mv" in measures else nan,
-        a_zp95_m_s2=p95, n_mv_en12299=cc.EN12299_NMV_FACTOR * p95,
-        wz=(comfort.sperling_from_weighted_mean_square(ms["sperling_vertical"])
-            if "wz" in measures else nan),
-        a_w_iso2631_m_s2=sq("wk") if "a_w_iso2631" in measures else nan,
+        **{m.name: values.get(m.name, nan) for m in registry.ride_measures()},
         rtol=rtol, error_estimate=err, n_frequencies=used, measures=tuple(measures),
     )

@@ -81,6 +81,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -89,20 +90,29 @@ from scipy.signal import firwin, resample_poly
 
 from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
-from railride.comfort import weighting
+from railride.comfort import registry, weighting
 from railride.comfort.measures import sperling_from_weighted_mean_square
 from railride.errors import ParameterError, describe
+from railride.io.files import write_csv
+
+__all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "EvaluationResult", "effective_weighting_response",
+           "evaluate_acceleration", "oversampling_factor", "p95_of_windows",
+           "periodogram_mean_square", "sperling_time_domain", "weight_signal", "window_rms"]
 
 
 @dataclass(frozen=True)
 class EvaluationResult:
     """Comfort measures of one acceleration record.
 
+    The measure fields carry the canonical names of :mod:`railride.comfort.registry`;
+    the railride 0.1 names ``n_mv`` (the three-axis N_MV) and ``a_w_m_s2`` remain as
+    read-only aliases.
+
     Attributes
     ----------
     n_mvz : float
         EN 12299 partial vertical index N_MVZ = 6·a_ZP95 [-].
-    n_mv : float or None
+    n_mv_xyz : float or None
         EN 12299 mean comfort N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²); None without
         x and y records [-].
     a_zp95_m_s2 : float
@@ -118,8 +128,14 @@ class EvaluationResult:
         Sperling's ride index of the vertical acceleration [-].
     wz_lateral : float or None
         Sperling's ride index of the lateral acceleration; None without y [-].
-    a_w_m_s2 : float
+    a_w_iso2631_m_s2 : float
         ISO 2631-1 Wk-weighted RMS of the vertical acceleration over the record [m s⁻²].
+    a_rms_m_s2 : float
+        RMS of the unweighted vertical acceleration over the record [m s⁻²].
+    a_wb_rms_m_s2 : float
+        RMS of the Wb-weighted vertical acceleration over the record [m s⁻²].
+    n_mv_eq72 : float
+        The paper's eq 72 index 6·Φ⁻¹(0.95)·a_wb of the record [-].
     fs_hz : float
         Sampling rate [Hz].
     duration_s : float
@@ -129,17 +145,45 @@ class EvaluationResult:
     """
 
     n_mvz: float
-    n_mv: float | None
+    n_mv_xyz: float | None
     a_zp95_m_s2: float
     a_xp95_m_s2: float | None
     a_yp95_m_s2: float | None
     window_rms_z_m_s2: np.ndarray
     wz: float
     wz_lateral: float | None
-    a_w_m_s2: float
+    a_w_iso2631_m_s2: float
+    a_rms_m_s2: float
+    a_wb_rms_m_s2: float
+    n_mv_eq72: float
     fs_hz: float
     duration_s: float
     n_windows: int
+
+    @property
+    def n_mv(self) -> float | None:
+        """Alias of :attr:`n_mv_xyz` (railride 0.1 name) [-]."""
+        return self.n_mv_xyz
+
+    @property
+    def a_w_m_s2(self) -> float:
+        """Alias of :attr:`a_w_iso2631_m_s2` (railride 0.1 name) [m s⁻²]."""
+        return self.a_w_iso2631_m_s2
+
+    def value(self, name: str) -> float | None:
+        """A measure by canonical name or record alias; None if its axes were not recorded.
+
+        Parameters
+        ----------
+        name : str
+            E.g. ``"n_mv_xyz"`` or its alias ``"n_mv"``.
+
+        Returns
+        -------
+        float or None
+            The value [unit of the measure].
+        """
+        return getattr(self, registry.measure(name, "record").name)
 
     def as_dict(self) -> dict[str, Any]:
         """Return the result as a JSON-ready dict (floats, ints, None and lists).
@@ -147,26 +191,64 @@ class EvaluationResult:
         Returns
         -------
         dict
-            Keys n_mvz, n_mv, a_zp95_m_s2, a_xp95_m_s2, a_yp95_m_s2, window_rms_z_m_s2,
-            wz, wz_lateral, a_w_m_s2, fs_hz, duration_s, n_windows; units as the fields.
+            The railride 0.1 keys n_mvz, n_mv, a_zp95_m_s2, a_xp95_m_s2, a_yp95_m_s2,
+            window_rms_z_m_s2, wz, wz_lateral, a_w_m_s2, fs_hz, duration_s, n_windows,
+            then the canonical names not among them (n_mv_xyz, a_w_iso2631_m_s2,
+            a_rms_m_s2, a_wb_rms_m_s2, n_mv_eq72); units as the fields.
         """
         def opt(v: float | None) -> float | None:
             return None if v is None else float(v)
 
-        return {
+        out: dict[str, Any] = {
             "n_mvz": float(self.n_mvz),
-            "n_mv": opt(self.n_mv),
+            "n_mv": opt(self.n_mv_xyz),
             "a_zp95_m_s2": float(self.a_zp95_m_s2),
             "a_xp95_m_s2": opt(self.a_xp95_m_s2),
             "a_yp95_m_s2": opt(self.a_yp95_m_s2),
             "window_rms_z_m_s2": [float(v) for v in self.window_rms_z_m_s2],
             "wz": float(self.wz),
             "wz_lateral": opt(self.wz_lateral),
-            "a_w_m_s2": float(self.a_w_m_s2),
+            "a_w_m_s2": float(self.a_w_iso2631_m_s2),
             "fs_hz": float(self.fs_hz),
             "duration_s": float(self.duration_s),
             "n_windows": int(self.n_windows),
         }
+        for m in registry.MEASURES:
+            if m.name not in out:
+                out[m.name] = opt(getattr(self, m.name))
+        return out
+
+    def to_table(self) -> dict[str, np.ndarray]:
+        """One-row table: every measure of the registry under its canonical name.
+
+        A measure whose axes were not recorded is NaN. Then ``fs_hz``, ``duration_s``,
+        ``n_windows``.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Columns of length 1 [unit in the column name].
+        """
+        table = {}
+        for m in registry.MEASURES:
+            v = getattr(self, m.name)
+            table[m.name] = np.array([np.nan if v is None else float(v)])
+        table.update(fs_hz=np.array([self.fs_hz]), duration_s=np.array([self.duration_s]),
+                     n_windows=np.array([float(self.n_windows)]))
+        return table
+
+    def to_csv(self, path: str | Path, *, overwrite: bool = False) -> None:
+        """Write :meth:`to_table` as CSV (:func:`railride.io.files.write_csv`, %.12g).
+
+        Parameters
+        ----------
+        path : str or Path
+            Output file; must not exist unless ``overwrite``.
+        overwrite : bool, optional
+            Replace an existing file.
+        """
+        table = self.to_table()
+        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
 
 
 def _check_signal(signal: ArrayLike, field: str) -> np.ndarray:
@@ -353,10 +435,8 @@ def p95_of_windows(signal: np.ndarray, fs_hz: float, name: str,
     ----------
     .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
     """
-    m = oversampling_factor(fs_hz, weighting_rate_hz)
-    weighted = weight_signal(signal, fs_hz, name, weighting_rate_hz)
-    rms = window_rms(weighted, m * int(round(cc.EN12299_WINDOW_S * fs_hz)))
-    return float(np.percentile(rms, cc.EN12299_PERCENTILE)), rms
+    record = _RecordQuantities({"z": signal}, fs_hz, weighting_rate_hz)
+    return record.window_p95("z", name), record.window_rms("z", name)
 
 
 def sperling_time_domain(signal: np.ndarray, fs_hz: float, direction: str = "vertical") -> float:
@@ -385,15 +465,81 @@ def sperling_time_domain(signal: np.ndarray, fs_hz: float, direction: str = "ver
     .. [1] E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314-320.
     .. [2] J. Forstberg, Ride comfort and motion sickness in tilting trains, KTH, 2000.
     """
+    mean_square = periodogram_mean_square(signal, fs_hz, f"sperling_{direction}")
+    return float(sperling_from_weighted_mean_square(mean_square))
+
+
+def periodogram_mean_square(signal: np.ndarray, fs_hz: float, name: str) -> float:
+    """Weighted mean square Σₖ |W(fₖ)|² Gₖ Δf from the averaged 5 s block periodogram.
+
+    Gₖ is the one-sided periodogram (rectangular window, so that Σ G Δf is the block's
+    mean square by Parseval) averaged over the complete 5 s blocks; the record-form input
+    of Sperling's Wz (:func:`sperling_time_domain`).
+
+    Parameters
+    ----------
+    signal : numpy.ndarray
+        Acceleration, 1-D, at least one 5 s block [m s⁻²].
+    fs_hz : float
+        Sampling rate [Hz].
+    name : str
+        Weighting name of :mod:`railride.comfort.weighting`.
+
+    Returns
+    -------
+    float
+        Weighted mean square [(m s⁻²)²].
+    """
     n = int(round(cc.EN12299_WINDOW_S * fs_hz))
     blocks = signal[: (signal.size // n) * n].reshape(-1, n)
     spectrum = np.fft.rfft(blocks, axis=1)
     g = np.abs(spectrum) ** 2 / (fs_hz * n)       # two-sided density at f >= 0
     g[:, 1 : (n + 1) // 2] *= 2.0                  # one-sided: double all but DC (and Nyquist)
     freq = np.fft.rfftfreq(n, d=1.0 / fs_hz)
-    b2 = weighting.weighting_magnitude_squared(f"sperling_{direction}", freq)
-    mean_square = float(np.mean(g, axis=0) @ b2) * (fs_hz / n)
-    return float(sperling_from_weighted_mean_square(mean_square))
+    b2 = weighting.weighting_magnitude_squared(name, freq)  # type: ignore[arg-type]
+    return float(np.mean(g, axis=0) @ b2) * (fs_hz / n)
+
+
+class _RecordQuantities:
+    """The record-form inputs of :mod:`railride.comfort.registry` for one record.
+
+    Weighted signals and window RMS values are computed once per (axis, weighting).
+    """
+
+    def __init__(self, signals: dict[str, np.ndarray], fs_hz: float, rate_hz: float) -> None:
+        self.signals, self.fs_hz, self.rate_hz = signals, fs_hz, rate_hz
+        self._weighted: dict[tuple[str, str | None], np.ndarray] = {}
+        self._windows: dict[tuple[str, str], np.ndarray] = {}
+
+    def weighted(self, axis: str, name: str | None) -> np.ndarray:
+        """The record weighted by ``name`` (:func:`weight_signal`), or as recorded for None."""
+        key = (axis, name)
+        if key not in self._weighted:
+            x = self.signals[axis]
+            self._weighted[key] = x if name is None else weight_signal(x, self.fs_hz, name,
+                                                                       self.rate_hz)
+        return self._weighted[key]
+
+    def weighted_mean_square(self, axis: str, weighting: str | None) -> float:
+        """Mean square of the weighted record over its whole length [(m s⁻²)²]."""
+        return float(np.mean(self.weighted(axis, weighting) ** 2))
+
+    def periodogram_mean_square(self, axis: str, weighting: str) -> float:
+        """Weighted mean square from the 5 s block periodogram [(m s⁻²)²]."""
+        return periodogram_mean_square(self.signals[axis], self.fs_hz, weighting)
+
+    def window_rms(self, axis: str, weighting: str) -> np.ndarray:
+        """Consecutive 5 s RMS values of the weighted record [m s⁻²]."""
+        key = (axis, weighting)
+        if key not in self._windows:
+            m = oversampling_factor(self.fs_hz, self.rate_hz)
+            self._windows[key] = window_rms(self.weighted(axis, weighting),
+                                            m * int(round(cc.EN12299_WINDOW_S * self.fs_hz)))
+        return self._windows[key]
+
+    def window_p95(self, axis: str, weighting: str) -> float:
+        """95th percentile (linear interpolation) of the 5 s RMS values [m s⁻²]."""
+        return float(np.percentile(self.window_rms(axis, weighting), cc.EN12299_PERCENTILE))
 
 
 def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None = None,
@@ -456,16 +602,12 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
         if x.size != z.size or y.size != z.size:
             raise ParameterError(f"ax, ay and az must have the same length; got {x.size}, "
                                  f"{y.size} and {z.size} samples")
-    a_zp95, rms_z = p95_of_windows(z, fs, "wb", rate)
-    a_xp95 = a_yp95 = n_mv = wz_lateral = None
-    if x is not None and y is not None:
-        a_xp95 = p95_of_windows(x, fs, "wd", rate)[0]
-        a_yp95 = p95_of_windows(y, fs, "wd", rate)[0]
-        n_mv = cc.EN12299_NMV_FACTOR * float(np.sqrt(a_xp95**2 + a_yp95**2 + a_zp95**2))
-        wz_lateral = sperling_time_domain(y, fs, "lateral")
-    a_w = float(np.sqrt(np.mean(weight_signal(z, fs, "wk", rate) ** 2)))
+    signals = {"z": z} if x is None or y is None else {"z": z, "x": x, "y": y}
+    record = _RecordQuantities(signals, fs, rate)
+    values: dict[str, float | None] = dict.fromkeys(m.name for m in registry.MEASURES)
+    for m in registry.record_measures(tuple(signals)):   # sources before derived measures
+        values[m.name] = m.from_record(record, values)
+    rms_z = record.window_rms("z", "wb")
     return EvaluationResult(
-        n_mvz=cc.EN12299_NMV_FACTOR * a_zp95, n_mv=n_mv, a_zp95_m_s2=a_zp95,
-        a_xp95_m_s2=a_xp95, a_yp95_m_s2=a_yp95, window_rms_z_m_s2=rms_z,
-        wz=sperling_time_domain(z, fs, "vertical"), wz_lateral=wz_lateral, a_w_m_s2=a_w,
-        fs_hz=fs, duration_s=z.size / fs, n_windows=int(rms_z.size))
+        **values,  # type: ignore[arg-type]
+        window_rms_z_m_s2=rms_z, fs_hz=fs, duration_s=z.size / fs, n_windows=int(rms_z.size))
