@@ -7,10 +7,12 @@ import pytest
 from numpy.testing import assert_allclose
 
 from railride.cli import main
+from railride.comfort import registry
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import partial_response
 from railride.model.vehicle import preset
 from railride.pipeline.ride import ride_comfort
+from railride.pipeline.sweep import parameter_sweep
 from railride.track.registry import track_spectrum
 
 
@@ -110,3 +112,42 @@ def test_sweep_bad_input(tmp_path, capsys, args, message):
     code, _, err = run(capsys, "sweep", *args, "--speed", "100", "-o", str(out))
     assert code == 2 and err.count("\n") == 1 and message in err
     assert not out.exists()
+
+
+def test_psd_and_sweep_files_are_the_library_tables(tmp_path, capsys):
+    # the CLI only calls the result objects' exporters: same header, same bytes
+    out = tmp_path / "psd.csv"
+    assert run(capsys, "psd", "--speed", "160", "--n", "201", "-o", str(out))[0] == 0
+    f = np.linspace(0, 20, 201)
+    lib = tmp_path / "psd_lib.csv"
+    acceleration_psd(partial_response(preset(), f).carbody(160 / 3.6),
+                     track_spectrum("ore-b176-high")).to_csv(lib)
+    assert out.read_bytes() == lib.read_bytes()
+    out = tmp_path / "sweep.csv"
+    assert run(capsys, "sweep", "--parameter", "carbody.first_bending_frequency", "--values",
+               "8,10", "--speed", "150", "-o", str(out))[0] == 0
+    lib = tmp_path / "sweep_lib.csv"
+    parameter_sweep(preset(), "carbody__first_bending_frequency", [8.0, 10.0],
+                    [150 / 3.6]).to_csv(lib, legacy_names=True)
+    assert out.read_bytes() == lib.read_bytes()
+    assert out.read_text().splitlines()[0] == (
+        "carbody.first_bending_frequency [Hz],speed_kmh,point_x_m,a_rms_m_s2,a_w_rms_m_s2,"
+        "n_mv,n_mv_en12299,wz,a_w_iso2631_m_s2")
+
+
+def test_comfort_json_has_canonical_names_beside_the_old_keys(capsys):
+    code, out, _ = run(capsys, "comfort", "--speed", "120", "--json")
+    point = json.loads(out)["results"][0]["points"]["centre"]
+    assert list(point)[:9] == ["x_m", "a_rms_m_s2", "a_w_rms_m_s2", "n_mv", "a_zp95_m_s2",
+                               "n_mv_en12299", "comfort_en12299", "wz", "a_w_iso2631_m_s2"]
+    assert point["a_wb_rms_m_s2"] == point["a_w_rms_m_s2"]
+    assert point["n_mv_eq72"] == point["n_mv"]
+    assert point["n_mvz"] == point["n_mv_en12299"]
+
+
+def test_help_lists_the_measures_of_the_registry(capsys):
+    for command, measures in (("comfort", registry.ride_measures()),
+                              ("evaluate", registry.MEASURES)):
+        code, out, _ = run(capsys, command, "--help")
+        assert code == 0
+        assert all(m.name in out for m in measures), command

@@ -8,11 +8,14 @@ with one defect each, whose error messages must name file, line, column and valu
 
 from __future__ import annotations
 
+import csv
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
 from railride.comfort import digital_weighting as dw
+from railride.comfort import registry
 from railride.comfort import weighting as wt
 from railride.errors import DataFileError, ParameterError
 from railride.io import records as measured
@@ -172,3 +175,26 @@ def test_too_short_and_too_slow(tmp_path):
     with pytest.raises(DataFileError, match=r"sampling rate 50 Hz \(from column 'time_s'\) is "
                                             r"too low .* expected fs >= 100 Hz"):
         measured.evaluate_file(path, columns={"az": "acc_z"})
+
+
+def test_file_evaluation_table_and_csv(tmp_path):
+    fs = 200.0
+    t = np.arange(int(12 * fs)) / fs
+    path = tmp_path / "rec.csv"
+    np.savetxt(path, np.column_stack([t, 0.2 * np.sin(2 * np.pi * 1.5 * t)]), delimiter=",",
+               header="time_s,acc", comments="")
+    ev = measured.evaluate_file(path, columns={"az": "acc"})
+    table = ev.to_table()
+    assert list(table)[:len(registry.MEASURES)] == [m.name for m in registry.MEASURES]
+    assert np.isnan(table["n_mv_xyz"][0]) and table["n_mvz"][0] == ev.result.n_mvz
+    assert table["a_w_iso2631_m_s2"][0] == ev.result.a_w_m_s2
+    ev.to_csv(tmp_path / "out.csv")
+    with open(tmp_path / "out.csv", newline="") as handle:
+        header = next(csv.reader(handle))
+    data = np.loadtxt(tmp_path / "out.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert header == list(table)
+    # %.12g: relative rounding at most 5e-12
+    assert_allclose(data[0], [v[0] for v in table.values()], rtol=1e-11, equal_nan=True)
+    data = ev.as_dict()
+    assert data["n_mv"] is None and data["n_mv_xyz"] is None
+    assert data["a_w_m_s2"] == data["a_w_iso2631_m_s2"]

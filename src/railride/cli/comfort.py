@@ -9,17 +9,24 @@ import click
 import numpy as np
 
 from railride.cli import common
+from railride.comfort import registry
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import partial_response
-from railride.io.files import write_csv
 from railride.model.vehicle import SCHEMA
 from railride.pipeline.ride import ride_comfort
-from railride.pipeline.sweep import parameter_sweep
+from railride.pipeline.sweep import LEGACY_COLUMNS, parameter_sweep
 from railride.track.registry import track_spectrum
 from railride.units import to_si
 
 
-@click.command()
+def _measures_epilog(title: str, measures: tuple[registry.Measure, ...]) -> str:
+    """Help epilog listing measures from the registry (in a block click does not rewrap)."""
+    return f"{title}:\n\n\b\n" + registry.measures_help(measures)
+
+
+@click.command(epilog=_measures_epilog(
+    "Measures per point (JSON keys; the 0.1 keys a_w_rms_m_s2, n_mv and n_mv_en12299 are "
+    "kept beside the canonical names)", registry.ride_measures()))
 @common.vehicle_argument
 @common.ride_options
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
@@ -76,17 +83,13 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     f = common.frequency_grid(fmin, fmax, n_points)
     vehicle = common.load(vehicle_file)
     spectra = acceleration_psd(partial_response(vehicle, f).carbody(v), track_spectrum(track))
-    header = ["frequency_hz", "track_psd_m2_per_hz"]
-    columns = [f, spectra.track_psd_m2_hz]
-    for i, name in enumerate(spectra.point_names):
-        header.append(f"{name}_acc_psd_m2_s4_per_hz")
-        columns.append(spectra.acceleration_psd_m2_s4_hz[i])
-    write_csv(output, header, columns, overwrite=force)
+    spectra.to_csv(output, overwrite=force)
     click.echo(f"wrote {output}: one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} km/h "
                f"on track {track_spectrum(track).name}")
 
 
-@click.command()
+@click.command(epilog=_measures_epilog(
+    "Measure columns", tuple(registry.measure(c, "ride") for c in LEGACY_COLUMNS)))
 @common.vehicle_argument
 @click.option("--parameter", "parameter", required=True,
               help="Vehicle parameter as in the TOML file, e.g. secondary.vertical_stiffness "
@@ -118,16 +121,9 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     result = parameter_sweep(vehicle, f"{section}__{key}", numbers, v,
                              track=track_spectrum(track), band_hz=band, rtol=rtol,
                              progress=True)
-    fields = ("a_rms_m_s2", "a_w_rms_m_s2", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631_m_s2")
+    result.to_csv(output, overwrite=force, legacy_names=True)
     first = result.results[0]
     n_speeds, n_points = first.a_rms_m_s2.shape
-    value_col = np.repeat(result.values, n_speeds * n_points)
-    speed_col = np.tile(np.repeat(first.speed_m_s * 3.6, n_points), len(numbers))
-    point_col = np.tile(np.arange(n_points), len(numbers) * n_speeds)
-    header = [f"{parameter} [{spec.unit}]", "speed_kmh", "point_x_m", *fields]
-    columns = [value_col, speed_col, first.x_m[point_col]]
-    columns += [result.stack(name).ravel() for name in fields]
-    write_csv(output, header, columns, overwrite=force)
     click.echo(f"wrote {output}: {len(numbers)} values of {parameter} x {n_speeds} speeds x "
                f"{n_points} points (point_x_m: centre {first.x_m[0]:g} m, bogie1 "
                f"{first.x_m[1]:g} m, bogie2 {first.x_m[2]:g} m)")

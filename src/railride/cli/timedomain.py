@@ -21,6 +21,7 @@ import click
 import numpy as np
 
 from railride.cli import common
+from railride.comfort import registry
 from railride.io.files import write_csv
 from railride.io.records import AXES, SIMULATION_COLUMNS, evaluate_file
 from railride.timedomain.simulate import default_run_in, simulate
@@ -135,7 +136,14 @@ def _fmt(value: float | None, spec: str = ".4g") -> str:
     return "-" if value is None else format(value, spec)
 
 
-@click.command(name="evaluate")
+EVALUATE_TEXT_ROWS = ("n_mvz", "n_mv_xyz", "a_zp95_m_s2", "a_xp95_m_s2", "a_yp95_m_s2", "wz",
+                      "wz_lateral", "a_w_iso2631_m_s2")
+"""Measures printed by ``railride evaluate`` without --json (all are in the JSON)."""
+
+
+@click.command(name="evaluate", epilog="Measures (JSON keys; the 0.1 keys n_mv and a_w_m_s2 "
+               "are kept beside the canonical names):\n\n\b\n"
+               + registry.measures_help(registry.MEASURES))
 @click.argument("file", metavar="FILE.csv", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--fs", "fs_hz", type=float, help="Sampling rate of a file without a time "
               "column [Hz].")
@@ -160,18 +168,9 @@ def evaluate_command(file: Path, fs_hz: float | None, column: tuple[str, ...],
     cols = ", ".join(f"{k}={v}" for k, v in report.columns.items())
     click.echo(f"file: {file} ({report.record.n_samples} samples, {r.fs_hz:.6g} Hz, "
                f"{r.duration_s:.6g} s, {r.n_windows} windows of 5 s; {cols})")
-    rows = [
-        ("N_MVZ", "EN 12299 6*a_ZP95", r.n_mvz, "-"),
-        ("N_MV", "EN 12299 6*sqrt(aXP95^2+aYP95^2+aZP95^2)", r.n_mv, "-"),
-        ("a_ZP95", "95th pct of 5 s RMS, Wb", r.a_zp95_m_s2, "m/s^2"),
-        ("a_XP95", "95th pct of 5 s RMS, Wd", r.a_xp95_m_s2, "m/s^2"),
-        ("a_YP95", "95th pct of 5 s RMS, Wd", r.a_yp95_m_s2, "m/s^2"),
-        ("Wz", "Sperling, vertical", r.wz, "-"),
-        ("Wz_y", "Sperling, lateral", r.wz_lateral, "-"),
-        ("a_w", "ISO 2631-1 Wk RMS", r.a_w_m_s2, "m/s^2"),
-    ]
-    for name, what, value, unit in rows:
-        click.echo(f"  {name:<7} = {_fmt(value):>10} [{unit}]  {what}")
+    for m in (registry.measure(name) for name in EVALUATE_TEXT_ROWS):
+        click.echo(f"  {m.symbol:<7} = {_fmt(r.value(m.name)):>10} [{m.ascii_unit}]  "
+                   f"{m.ascii_summary}")
 
 
 COMMANDS = (simulate_command, evaluate_command)

@@ -19,14 +19,19 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from railride.errors import AccuracyWarning
+from railride.errors import AccuracyWarning, ParameterError, describe
 from railride.frequency.geometric_filter import check_speed
 from railride.frequency.response import CarbodyResponse
+from railride.io.files import write_csv
 from railride.track.spectra import TrackSpectrum, spatial_to_temporal_psd
+
+__all__ = ["ResponseSpectra", "acceleration_psd", "one_sided_per_hz", "reference_points",
+           "track_temporal_psd", "track_wavenumber_warning"]
 
 
 def one_sided_per_hz(psd_rad_s: ArrayLike) -> np.ndarray:
@@ -129,6 +134,47 @@ class ResponseSpectra:
     track_psd_m2_hz: np.ndarray
     displacement_psd_m2_hz: np.ndarray
     acceleration_psd_m2_s4_hz: np.ndarray
+
+    def to_table(self) -> dict[str, np.ndarray]:
+        """Table of the spectra at one speed, in the layout ``railride psd`` writes.
+
+        Columns ``frequency_hz``, ``track_psd_m2_per_hz``, then
+        ``<point>_acc_psd_m2_s4_per_hz`` per point; one-sided PSDs per hertz (variance =
+        ∫ PSD df).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Equal-length columns in order [unit in the column name].
+
+        Raises
+        ------
+        ParameterError
+            If the spectra hold more than one speed.
+        """
+        if np.size(self.speed_m_s) != 1:
+            raise ParameterError(f"speed_m_s = {describe(self.speed_m_s)}: to_table needs "
+                                 "the spectra of one speed; expected a single speed [m s⁻¹]")
+        nf = self.frequency_hz.size
+        table = {"frequency_hz": self.frequency_hz,
+                 "track_psd_m2_per_hz": np.reshape(self.track_psd_m2_hz, nf)}
+        acc = np.reshape(self.acceleration_psd_m2_s4_hz, (len(self.point_names), nf))
+        for i, name in enumerate(self.point_names):
+            table[f"{name}_acc_psd_m2_s4_per_hz"] = acc[i]
+        return table
+
+    def to_csv(self, path: str | Path, *, overwrite: bool = False) -> None:
+        """Write :meth:`to_table` as CSV (:func:`railride.io.files.write_csv`, %.12g).
+
+        Parameters
+        ----------
+        path : str or Path
+            Output file; must not exist unless ``overwrite``.
+        overwrite : bool, optional
+            Replace an existing file.
+        """
+        table = self.to_table()
+        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
 
 
 def reference_points(response: CarbodyResponse, x_m: ArrayLike = ()
