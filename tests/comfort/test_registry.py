@@ -10,7 +10,6 @@ Known answers used:
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -21,7 +20,7 @@ from railride.comfort import measures as cm
 from railride.comfort import registry
 from railride.comfort.weighting import WEIGHTING_NAMES, weighting_magnitude_squared
 from railride.errors import ParameterError
-from railride.pipeline.ride import MEASURES, RideComfort
+from railride.pipeline.ride import MEASURES, RideComfort, ride_comfort
 from railride.timedomain.evaluate import EvaluationResult, evaluate_acceleration
 
 FS = 200.0
@@ -79,11 +78,16 @@ def test_every_measure_is_complete(m):
     assert set(m.selectors) <= set(MEASURES)
 
 
-def test_ride_and_record_results_hold_every_measure_of_the_registry():
-    ride_fields = {f.name for f in dataclasses.fields(RideComfort)}
-    record_fields = {f.name for f in dataclasses.fields(EvaluationResult)}
-    assert {m.name for m in registry.ride_measures()} <= ride_fields
-    assert {m.name for m in registry.MEASURES} <= record_fields
+def test_ride_and_record_results_hold_every_measure_of_the_registry(coach):
+    ride = ride_comfort(coach, 30.0, measures=["a_rms"])
+    assert list(ride.values) == [m.name for m in registry.ride_measures()]
+    record = evaluate_acceleration(sine_record(), FS)
+    assert list(record.values) == [m.name for m in registry.MEASURES]
+    # every measure also reads as an attribute of its result (the report uses them)
+    for m in registry.ride_measures():
+        assert isinstance(getattr(RideComfort, m.name), property)
+    for m in registry.MEASURES:
+        assert isinstance(getattr(EvaluationResult, m.name), property)
     assert registry.RIDE_SELECTORS == ("a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631")
     # the vertical pipeline computes every z measure whose sources are all z
     assert registry.ride_measures() == registry.record_measures(("z",))

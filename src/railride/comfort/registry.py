@@ -56,10 +56,20 @@ computes), :func:`record_measures` (what a record evaluation computes for given 
 
 Adding a standard
 -----------------
-Write its formula function (e.g. in :mod:`railride.comfort.measures`, or its weighting in
-:mod:`railride.comfort.weighting`) and add one :class:`Measure` here. The pipeline, the
-record evaluation, the result tables, JSON and CSV, and the command-line help read the
-registry; nothing else changes.
+Files touched: ``comfort/registry.py`` (one :class:`Measure`) and the file of its formula
+— ``comfort/measures.py`` for a new formula of a mean square or of other measures, or
+``comfort/weighting.py`` + ``comfort/weighting_constants.py`` for a new weighting (whose
+digital form :mod:`railride.comfort.digital_weighting` then derives from the analog
+sections). Give it a selector (an existing one, or a new name that then becomes a
+``ride_comfort(measures=...)`` option) to have the vertical pipeline compute it. Nothing
+else changes: ``ride_comfort`` and ``evaluate_acceleration`` loop over the registry, the
+results hold their measures in a ``values`` mapping (so ``as_dict``, ``to_table``,
+``to_csv``, the ``comfort --json``/``evaluate --json`` output and the sweep table gain
+the new measure), and the command-line help is built from :func:`measures_help`. The
+tests in ``tests/comfort/test_registry.py`` check the new record for completeness; add
+a known-answer test of its formula. (The plain-text ``evaluate`` table and the 0.1 sweep
+CSV keep their fixed 0.1 rows/columns, so they do not show it; the report's comfort
+table shows it once it iterates :func:`ride_measures`.)
 
 References
 ----------

@@ -7,6 +7,10 @@ standard-method estimate N_MV = 6·a_ZP95 (vertical only, 95th percentile of 5 s
 values, see :func:`railride.comfort.measures.window_rms_p95`), Sperling's Wz and the ISO 2631-1
 a_w (Wk).
 
+The measures are those of :func:`railride.comfort.registry.ride_measures`: the pipeline
+integrates one weighted mean square per weighting they need, then applies each measure's
+PSD form (:class:`railride.comfort.registry.Measure`), vectorised over speeds and points.
+
 Integration that needs no tuning. The integrands are smooth but oscillate in frequency
 with the geometric filter (period V/(2(ac + ab)) in |Hf|², fast at low speed) and peak
 at the suspension and bending resonances. Each speed starts on a uniform grid of 2ᵏ + 1
@@ -34,7 +38,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -80,10 +84,12 @@ MAX_POINTS = 2**17 + 1
 class RideComfort:
     """Ride-comfort measures at every speed and reference point.
 
-    Arrays have shape (n_speeds, n_points); a measure not asked for is NaN. The measure
-    fields carry the canonical names of :mod:`railride.comfort.registry`; the names of
-    railride 0.1 (``a_w_rms_m_s2``, ``n_mv``, ``n_mv_en12299``) remain as read-only
-    aliases.
+    Arrays have shape (n_speeds, n_points); a measure not asked for is NaN. The measures
+    are held in :attr:`values` under the canonical names of
+    :mod:`railride.comfort.registry` (a measure added there appears here, in
+    :meth:`as_dict` and in :meth:`to_table` without a change to this class); each also
+    reads as an attribute, and the names of railride 0.1 (``a_w_rms_m_s2``, ``n_mv``,
+    ``n_mv_en12299``) remain as read-only aliases.
 
     Attributes
     ----------
@@ -97,20 +103,12 @@ class RideComfort:
         Abscissae of the points from the rear end (n_points,) [m].
     point_names : tuple of str
         "centre", "bogie1" (leading), "bogie2", then "x<m>" for extra points.
-    a_rms_m_s2 : numpy.ndarray
-        RMS vertical acceleration, eq 68 of [1] [m s⁻²].
-    a_wb_rms_m_s2 : numpy.ndarray
-        RMS of the Wa·Wb-weighted acceleration (EN 12299 Wb, eqs 70–71) [m s⁻²].
-    n_mv_eq72 : numpy.ndarray
-        The paper's comfort index, Gaussian-quantile form of eq 72: 6·1.645·a_w [-].
-    a_zp95_m_s2 : numpy.ndarray
-        EN 12299 a_ZP95 estimated from the PSD (95th percentile of 5 s RMS) [m s⁻²].
-    n_mvz : numpy.ndarray
-        EN 12299 standard method, vertical only: N_MVZ = 6·a_ZP95 [-].
-    wz : numpy.ndarray
-        Sperling's ride index, vertical [-].
-    a_w_iso2631_m_s2 : numpy.ndarray
-        ISO 2631-1 weighted RMS with Wk [m s⁻²].
+    values : mapping of str to numpy.ndarray
+        Every measure of :func:`railride.comfort.registry.ride_measures` by canonical
+        name: a_rms_m_s2 (eq 68 of [1]) [m s⁻²], a_wb_rms_m_s2 (Wa·Wb, eqs 70–71) [m s⁻²],
+        n_mv_eq72 (6·1.645·a_w, eq 72) [-], a_zp95_m_s2 (EN 12299 a_ZP95 from the PSD)
+        [m s⁻²], n_mvz (6·a_ZP95) [-], wz (Sperling, vertical) [-], a_w_iso2631_m_s2 (Wk)
+        [m s⁻²].
     rtol : float
         Relative accuracy asked for (RMS-type values) [-].
     error_estimate : numpy.ndarray
@@ -127,17 +125,46 @@ class RideComfort:
     speed_m_s: np.ndarray
     x_m: np.ndarray
     point_names: tuple[str, ...]
-    a_rms_m_s2: np.ndarray
-    a_wb_rms_m_s2: np.ndarray
-    n_mv_eq72: np.ndarray
-    a_zp95_m_s2: np.ndarray
-    n_mvz: np.ndarray
-    wz: np.ndarray
-    a_w_iso2631_m_s2: np.ndarray
+    values: Mapping[str, np.ndarray]
     rtol: float
     error_estimate: np.ndarray
     n_frequencies: np.ndarray
     measures: tuple[str, ...] = field(default=MEASURES)
+
+    @property
+    def a_rms_m_s2(self) -> np.ndarray:
+        """RMS vertical acceleration, eq 68 [m s⁻²]."""
+        return self.values["a_rms_m_s2"]
+
+    @property
+    def a_wb_rms_m_s2(self) -> np.ndarray:
+        """RMS of the Wa·Wb-weighted acceleration, eqs 70–71 [m s⁻²]."""
+        return self.values["a_wb_rms_m_s2"]
+
+    @property
+    def n_mv_eq72(self) -> np.ndarray:
+        """The paper's comfort index of eq 72, 6·1.645·a_w [-]."""
+        return self.values["n_mv_eq72"]
+
+    @property
+    def a_zp95_m_s2(self) -> np.ndarray:
+        """EN 12299 a_ZP95 estimated from the PSD [m s⁻²]."""
+        return self.values["a_zp95_m_s2"]
+
+    @property
+    def n_mvz(self) -> np.ndarray:
+        """EN 12299 N_MVZ = 6·a_ZP95, vertical only [-]."""
+        return self.values["n_mvz"]
+
+    @property
+    def wz(self) -> np.ndarray:
+        """Sperling's ride index, vertical [-]."""
+        return self.values["wz"]
+
+    @property
+    def a_w_iso2631_m_s2(self) -> np.ndarray:
+        """ISO 2631-1 Wk-weighted RMS [m s⁻²]."""
+        return self.values["a_w_iso2631_m_s2"]
 
     @property
     def a_w_rms_m_s2(self) -> np.ndarray:
@@ -168,10 +195,10 @@ class RideComfort:
             The values [unit of the measure].
         """
         m = registry.measure(name, "ride")
-        if m not in registry.ride_measures():
+        if m.name not in self.values:
             raise ParameterError(f"measure = {name!r}: not computed by ride_comfort; expected "
-                                 "one of " + ", ".join(r.name for r in registry.ride_measures()))
-        return np.asarray(getattr(self, m.name))
+                                 "one of " + ", ".join(self.values))
+        return self.values[m.name]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready structure (speeds in km/h, as on the command line).
@@ -190,14 +217,14 @@ class RideComfort:
             for j, name in enumerate(self.point_names):
                 point: dict[str, Any] = {"x_m": float(self.x_m[j])}
                 for m in ride:
-                    point[m.key("ride")] = num(getattr(self, m.name)[i, j])
+                    point[m.key("ride")] = num(self.values[m.name][i, j])
                     if m.name == "n_mvz":
                         n = self.n_mvz[i, j]
                         point["comfort_en12299"] = (comfort.comfort_verdict(n)
                                                     if math.isfinite(n) else None)
                 for m in ride:
                     if m.key("ride") != m.name:
-                        point[m.name] = num(getattr(self, m.name)[i, j])
+                        point[m.name] = num(self.values[m.name][i, j])
                 points[name] = point
             results.append({"speed_kmh": float(v * 3.6), "points": points,
                             "error_estimate": float(self.error_estimate[i]),
@@ -227,7 +254,7 @@ class RideComfort:
         table = {"speed_kmh": np.repeat(self.speed_m_s * 3.6, n_points),
                  "point_x_m": np.tile(self.x_m, n_speeds)}
         for m in registry.ride_measures():
-            table[m.key("ride") if legacy_names else m.name] = getattr(self, m.name).ravel()
+            table[m.key("ride") if legacy_names else m.name] = self.values[m.name].ravel()
         return table
 
     def to_csv(self, path: str | Path, *, overwrite: bool = False,
@@ -411,6 +438,6 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     return RideComfort(
         vehicle_name=vehicle_.name, track_name=spectrum.name, band_hz=band,
         speed_m_s=speeds, x_m=np.asarray(x_all), point_names=tuple(names),
-        **{m.name: values.get(m.name, nan) for m in registry.ride_measures()},
+        values={m.name: values.get(m.name, nan) for m in registry.ride_measures()},
         rtol=rtol, error_estimate=err, n_frequencies=used, measures=tuple(measures),
     )

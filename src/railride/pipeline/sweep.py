@@ -51,6 +51,8 @@ class ParameterSweep:
 
     def stack(self, field: str) -> np.ndarray:
         """A measure as an array (n_values, n_speeds, n_points), e.g. ``stack("n_mv")``."""
+        if field in self.results[0].values:
+            return np.stack([r.values[field] for r in self.results])
         if not hasattr(self.results[0], field) or field in ("vehicle_name", "track_name"):
             raise ParameterError(f"field = {field!r}: not an array field of RideComfort")
         return np.stack([getattr(r, field) for r in self.results])

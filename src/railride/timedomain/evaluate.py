@@ -80,6 +80,7 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -104,12 +105,17 @@ __all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "EvaluationResult", "effective_weighting
 class EvaluationResult:
     """Comfort measures of one acceleration record.
 
-    The measure fields carry the canonical names of :mod:`railride.comfort.registry`;
-    the railride 0.1 names ``n_mv`` (the three-axis N_MV) and ``a_w_m_s2`` remain as
-    read-only aliases.
+    The measures are held in :attr:`values` under the canonical names of
+    :mod:`railride.comfort.registry` (a measure added there appears here, in
+    :meth:`as_dict` and in :meth:`to_table` without a change to this class); each also
+    reads as an attribute, and the railride 0.1 names ``n_mv`` (the three-axis N_MV) and
+    ``a_w_m_s2`` remain as read-only aliases.
 
     Attributes
     ----------
+    values : mapping of str to float or None
+        Every measure of the registry by canonical name; None when its axes were not
+        recorded. In detail:
     n_mvz : float
         EN 12299 partial vertical index N_MVZ = 6·a_ZP95 [-].
     n_mv_xyz : float or None
@@ -144,21 +150,66 @@ class EvaluationResult:
         Number of complete 5 s windows [-].
     """
 
-    n_mvz: float
-    n_mv_xyz: float | None
-    a_zp95_m_s2: float
-    a_xp95_m_s2: float | None
-    a_yp95_m_s2: float | None
+    values: Mapping[str, float | None]
     window_rms_z_m_s2: np.ndarray
-    wz: float
-    wz_lateral: float | None
-    a_w_iso2631_m_s2: float
-    a_rms_m_s2: float
-    a_wb_rms_m_s2: float
-    n_mv_eq72: float
     fs_hz: float
     duration_s: float
     n_windows: int
+
+    @property
+    def n_mvz(self) -> float:
+        """EN 12299 N_MVZ = 6·a_ZP95 [-]."""
+        return self.values["n_mvz"]  # type: ignore[return-value]
+
+    @property
+    def n_mv_xyz(self) -> float | None:
+        """EN 12299 N_MV from three axes; None without x and y [-]."""
+        return self.values["n_mv_xyz"]  # type: ignore[return-value]
+
+    @property
+    def a_zp95_m_s2(self) -> float:
+        """95th percentile of the 5 s Wb-weighted RMS values, z [m s⁻²]."""
+        return self.values["a_zp95_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def a_xp95_m_s2(self) -> float | None:
+        """Same, Wd-weighted, x; None without x [m s⁻²]."""
+        return self.values["a_xp95_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def a_yp95_m_s2(self) -> float | None:
+        """Same, Wd-weighted, y; None without y [m s⁻²]."""
+        return self.values["a_yp95_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def wz(self) -> float:
+        """Sperling's ride index, vertical [-]."""
+        return self.values["wz"]  # type: ignore[return-value]
+
+    @property
+    def wz_lateral(self) -> float | None:
+        """Sperling's ride index, lateral; None without y [-]."""
+        return self.values["wz_lateral"]  # type: ignore[return-value]
+
+    @property
+    def a_w_iso2631_m_s2(self) -> float:
+        """ISO 2631-1 Wk-weighted RMS over the record [m s⁻²]."""
+        return self.values["a_w_iso2631_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def a_rms_m_s2(self) -> float:
+        """Unweighted RMS over the record [m s⁻²]."""
+        return self.values["a_rms_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def a_wb_rms_m_s2(self) -> float:
+        """Wb-weighted RMS over the record [m s⁻²]."""
+        return self.values["a_wb_rms_m_s2"]  # type: ignore[return-value]
+
+    @property
+    def n_mv_eq72(self) -> float:
+        """The paper's eq 72 index 6·Φ⁻¹(0.95)·a_wb [-]."""
+        return self.values["n_mv_eq72"]  # type: ignore[return-value]
 
     @property
     def n_mv(self) -> float | None:
@@ -183,7 +234,7 @@ class EvaluationResult:
         float or None
             The value [unit of the measure].
         """
-        return getattr(self, registry.measure(name, "record").name)
+        return self.values[registry.measure(name, "record").name]
 
     def as_dict(self) -> dict[str, Any]:
         """Return the result as a JSON-ready dict (floats, ints, None and lists).
@@ -215,7 +266,7 @@ class EvaluationResult:
         }
         for m in registry.MEASURES:
             if m.name not in out:
-                out[m.name] = opt(getattr(self, m.name))
+                out[m.name] = opt(self.values[m.name])
         return out
 
     def to_table(self) -> dict[str, np.ndarray]:
@@ -231,7 +282,7 @@ class EvaluationResult:
         """
         table = {}
         for m in registry.MEASURES:
-            v = getattr(self, m.name)
+            v = self.values[m.name]
             table[m.name] = np.array([np.nan if v is None else float(v)])
         table.update(fs_hz=np.array([self.fs_hz]), duration_s=np.array([self.duration_s]),
                      n_windows=np.array([float(self.n_windows)]))
@@ -609,5 +660,5 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
         values[m.name] = m.from_record(record, values)
     rms_z = record.window_rms("z", "wb")
     return EvaluationResult(
-        **values,  # type: ignore[arg-type]
+        values=values,
         window_rms_z_m_s2=rms_z, fs_hz=fs, duration_s=z.size / fs, n_windows=int(rms_z.size))
