@@ -1,48 +1,48 @@
 """Ride-comfort measures from a one-sided acceleration power spectral density.
 
 Every function takes a frequency grid ``frequency_hz`` [Hz] (ascending, 1-D) and a one-sided
-acceleration PSD ``psd`` [(m s⁻²)² Hz⁻¹] on it, with variance = ∫₀^∞ psd df, and an
-optional leading batch axis: ``psd`` may have shape (..., n_freq). Integrals are trapezoid
-sums on the given grid (:mod:`railride.comfort.spectral`), so the caller controls the resolution.
-
-PSD convention. The paper [1] writes the variance as (1/π)∫₀^∞ G(ω) dω (eq 68). Since
-dω = 2π df, (1/π)∫G dω = ∫ 2·G df, so the one-sided PSD in Hz used here is
-G_f(f) = 2·G(ω = 2πf). The pipeline converts before calling this module.
+acceleration PSD ``psd`` [(m s⁻²)² Hz⁻¹] on it, with variance = ∫₀^∞ psd df (the pipeline
+converts the paper's (1/π)∫G dω convention before calling), and an optional leading batch
+axis: ``psd`` may have shape (..., n_freq). Integrals are trapezoid sums on the given grid,
+so the caller controls the resolution.
 
 Measures implemented
 --------------------
-* :func:`weighted_rms` — sqrt(∫|W|² psd df), eq 68 of [1] with a weighting.
-* :func:`nmv_gaussian_quantile` — the paper's eq 72, N_MV = 6·Φ⁻¹(0.95)·a_w: the 95 %
-  quantile of the *instantaneous* weighted acceleration of a Gaussian process.
-* :func:`window_rms_p95` / :func:`window_rms_p95_gamma` and :func:`mean_comfort_standard` —
-  the EN 12299 definition [2]: the 95th percentile of consecutive 5 s RMS values, estimated
-  from the PSD (DESIGN.md slip 5; the two are never substituted for each other). The
-  distribution of the window mean square is computed by
-  :mod:`railride.comfort.window_quantile` (derivation, numerics and accuracy there).
-* :func:`n_mvz_from_a_zp95` and :func:`n_mv_from_p95` — the EN 12299 indices from the
-  percentiles, shared by the PSD and the record evaluation.
-* :func:`comfort_verdict` — the EN 12299 comfort scale.
-* :func:`sperling_index` — Sperling's Wz [3], [4] in its spectral (PSD) form.
-* :func:`iso2631_weighted_rms` — ISO 2631-1 a_w with Wk [5].
+* :func:`weighted_rms` -- eq 68 of [1] with a weighting.
+* :func:`nmv_gaussian_quantile` -- the paper's eq 72, N_MV = 6·Φ⁻¹(0.95)·a_w.
+* :func:`window_rms_p95` / :func:`window_rms_p95_gamma` and :func:`mean_comfort_standard` --
+  the EN 12299 definition [2]: the 95th percentile of consecutive 5 s RMS values,
+  estimated from the PSD by a Karhunen-Loève expansion [6], [7]. Eq 72 and this method are
+  never substituted for each other (docs/slips.md, slip 5).
+* :func:`comfort_verdict` -- the EN 12299 comfort scale.
+* :func:`sperling_index` -- Sperling's Wz [3], [4] in its spectral (PSD) form.
+* :func:`iso2631_weighted_rms` -- ISO 2631-1 a_w with Wk [5].
+* :func:`n_mvz_from_a_zp95` and :func:`n_mv_from_p95` -- the EN 12299 indices from the
+  percentiles (N_MVZ = 6·a_ZP95 is written only there), shared with the record evaluation.
 
+The distribution of the window mean square is computed by
+:mod:`railride.comfort.window_quantile`; the grid helpers are in
+:mod:`railride.comfort.spectral`. The derivation of the a_P95 method and its numerics are
+in docs/theory.md ("EN 12299 a_P95 from a PSD"); its measured accuracy (10⁻³ relative at
+the default node cap) and the tests that measure it are in docs/accuracy.md, section 2.
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
 .. [3] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
-.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
-   KTH Stockholm, TRITA-FKT 2000:28, 2000.
-.. [5] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
-   whole-body vibration - Part 1: General requirements", ISO, 1997.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains," Ph.D.
+   dissertation, KTH, Stockholm, Sweden, TRITA-FKT 2000:28, 2000.
+.. [5] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997.
 .. [6] R. Lugannani and S. Rice, "Saddle point approximation for the distribution of the
-   sum of independent random variables", Adv. Appl. Probab. 12 (1980) 475-490.
-.. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables",
-   Biometrika 48 (1961) 419-426.
+   sum of independent random variables," Adv. Appl. Probab., vol. 12, pp. 475-490, 1980.
+.. [7] J. P. Imhof, "Computing the distribution of quadratic forms in normal variables,"
+   Biometrika, vol. 48, pp. 419-426, 1961.
 """
 from __future__ import annotations
 
@@ -103,8 +103,8 @@ def _weighting_power(weighting: WeightingSpec, frequency_hz: np.ndarray) -> np.n
     if weighting is None:
         return np.ones_like(frequency_hz)
     if isinstance(weighting, str):
-        return np.asarray(_weighting.weighting_magnitude_squared(weighting, frequency_hz),
-                          dtype=float)
+        name = _weighting.check_weighting_name(weighting)
+        return np.asarray(_weighting.weighting_magnitude_squared(name, frequency_hz), dtype=float)
     if callable(weighting):
         w = np.asarray(weighting(frequency_hz))
         if w.shape != frequency_hz.shape or not np.all(np.isfinite(w)):
@@ -385,7 +385,7 @@ def mean_comfort_standard(frequency_hz: ArrayLike, psd_z: ArrayLike, *,
     p95 = window_rms_p95 if method == "karhunen_loeve" else window_rms_p95_gamma
     az = p95(frequency_hz, psd_z, "wb", window_s=window_s)
     ax = ay = n_mv = None
-    if psd_x is not None:
+    if psd_x is not None and psd_y is not None:
         ax = p95(frequency_hz, psd_x, "wd", window_s=window_s)
         ay = p95(frequency_hz, psd_y, "wd", window_s=window_s)
         if ax.shape != az.shape or ay.shape != az.shape:

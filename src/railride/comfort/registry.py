@@ -95,7 +95,7 @@ from numpy.typing import ArrayLike
 
 from railride.comfort import measures as cm
 from railride.comfort.spectral import check_psd_grid, trapezoid_weights
-from railride.comfort.weighting import weighting_magnitude_squared
+from railride.comfort.weighting import WeightingName, weighting_magnitude_squared
 from railride.errors import ParameterError, describe
 
 __all__ = [
@@ -188,7 +188,7 @@ class Measure:
     unit: str
     standard: str
     axis: Axis
-    weighting: str | None
+    weighting: WeightingName | None
     kind: Kind
     formula: Callable[..., np.ndarray]
     psd_form: str
@@ -271,15 +271,15 @@ class Measure:
         return self.formula(cm.window_rms_p95(frequency_hz, weighted_psd, None))
 
     def from_record(self, record: RecordQuantities,
-                    values: Mapping[str, float] | None = None) -> float:
+                    values: Mapping[str, float | None] | None = None) -> float:
         """Record form: the value from a record evaluation's quantities.
 
         Parameters
         ----------
         record : RecordQuantities
             Weighted mean squares and window percentiles of the record.
-        values : mapping of str to float, optional
-            Values already computed (the sources of a derived measure).
+        values : mapping of str to float or None, optional
+            Values already computed (the sources of a derived measure); None = not yet.
 
         Returns
         -------

@@ -1,57 +1,48 @@
 """Analog frequency weightings for ride comfort (EN 12299, ISO 2631-1, Sperling).
 
 Each weighting is a product of first- and second-order analog sections in the Laplace
-variable ``s = i 2 pi f`` [rad/s]. Named weightings (see :data:`WEIGHTING_NAMES`):
+variable ``s = i 2 pi f`` [rad s⁻¹]. Named weightings (see :data:`WEIGHTING_NAMES`):
 
 ``"wa"``
-    Band limiting of eq. 70 of [1] (EN 12299 [2]): 2nd-order high-pass f1 = 0.4 Hz and
-    low-pass f2 = 100 Hz, Q1 = 0.71 in both factors (the paper's "Q1`" is Q1).
+    Band limiting of eq 70 of [1] (EN 12299 [2]), Q1 = 0.71 in both factors.
 ``"wb"``
-    EN 12299 vertical comfort weighting, the paper's Wab = Wa * Hb (eqs. 70-71 of [1]).
-    Eq. 71 is printed garbled and omits the quality factor of f5; the form used is
-
-        Hb(s) = K w4^2 w6^2 / (w3 w5^2) * (s + w3) (s^2 + w5 s / Q3 + w5^2)
-                / ((s^2 + w4 s / Q2 + w4^2) (s^2 + w6 s / Q4 + w6^2)),
-
-    w_i = 2 pi f_i, whose constant (printed as 2 pi K f4^2 f6^2 / (f3 f5^2), the same
-    thing since w4^2 w6^2 / (w3 w5^2) = 2 pi f4^2 f6^2 / (f3 f5^2)) makes Hb(0) = K = 0.4;
-    the upward step's high-frequency gain is then K (f6/f5)^2 = 1.024, the K of
-    ISO 8041 Table 3 [4]. Q3 = 0.8 (EN 12299 [2]).
+    EN 12299 vertical comfort weighting, the paper's Wab = Wa * Hb (eqs 70-71 of [1]),
+    with the quality factor of f5 that eq 71 omits (docs/slips.md, slips 3 and 4).
 ``"wb_iso2631"``
-    Wb of ISO 2631-4 / ISO 8041 [4], [5]: same corner frequencies, Q = 0.55 (f4),
-    0.9 (f5), 0.95 (f6), K = 1.024, band limiting with Q = 1/sqrt(2).
+    Wb of ISO 2631-4 / ISO 8041 [4], [5]: same corner frequencies, other Q and K.
 ``"wd"``
     Wd (horizontal) of ISO 2631-1 [3] / EN 12299 [2], with band limiting.
 ``"wk"``
     Wk (vertical) of ISO 2631-1 [3], with band limiting.
 ``"sperling_vertical"``, ``"sperling_lateral"``
-    Sperling's weighting factor B(f) [6], [7]. The source defines a magnitude only. It
-    is |N(i f)| / |D(i f)| with polynomials in ``i f``; we realise it by the unique
-    stable, minimum-phase rational function with that magnitude (the numerator zero
-    that would sit in the right half-plane is reflected), so ``weighting_response``
-    is complex and causal filtering is possible. Its phase is our choice, not the
-    source's: only the magnitude (and anything built on it, such as RMS values) is
-    defined by Sperling.
+    Sperling's weighting factor B(f) [6], [7], realised as the stable minimum-phase
+    function with the published magnitude (its phase is railride's choice).
 
-The digital realisation for time-domain records is in
-:mod:`railride.comfort.digital_weighting`, which builds on the sections defined here.
+The formulas, their normalisation and the Sperling realisation are in docs/theory.md
+("Frequency weightings"). The digital realisation for time-domain records is in
+:mod:`railride.comfort.digital_weighting`, which builds on the analog sections defined
+here (:func:`analog_sections`); its error is summarised in docs/accuracy.md, section 4.
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-       vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol.
-       Review, vol. 8, no. 4, pp. 24-31, 2015.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers -
-       Measurement and evaluation", CEN, Annex A.
-.. [3] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure
-       to whole-body vibration - Part 1: General requirements", Annex A and Table 3.
-.. [4] ISO 8041:2005, "Human response to vibration - Measuring instrumentation",
-       Table 3.
-.. [5] ISO 2631-4:2001, "... Part 4: ... fixed-guideway transport systems", Annex A.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009, Annex A.
+.. [3] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997, Annex A and
+   Table 3.
+.. [4] Human Response to Vibration - Measuring Instrumentation, ISO 8041:2005, ISO, 2005,
+   Table 3.
+.. [5] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 4: Guidelines for the Evaluation of the Effects of Vibration and
+   Rotational Motion on Passenger and Crew Comfort in Fixed-Guideway Transport Systems,
+   ISO 2631-4:2001, ISO, 2001, Annex A.
 .. [6] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-       Schienenfahrzeugen", Glasers Annalen, vol. 80, pp. 314-320, 1956.
-.. [7] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
-       KTH Stockholm, 2000.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [7] J. Forstberg, "Ride comfort and motion sickness in tilting trains," Ph.D.
+   dissertation, KTH, Stockholm, Sweden, 2000.
 """
 
 from __future__ import annotations
@@ -59,7 +50,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import Literal, get_args
+from typing import Literal, cast, get_args
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -201,14 +192,14 @@ def analog_sections(name: str) -> tuple[_Section, ...]:
 # --------------------------------------------------------------------------------------
 # Validation
 # --------------------------------------------------------------------------------------
-def check_weighting_name(name: object) -> str:
+def check_weighting_name(name: object) -> WeightingName:
     """Return ``name`` if it is one of :data:`WEIGHTING_NAMES`, else raise ParameterError."""
     if not isinstance(name, str) or name not in WEIGHTING_NAMES:
         raise ParameterError(
             f"name: unknown weighting {describe(name)}; expected one of "
             + ", ".join(repr(n) for n in WEIGHTING_NAMES)
         )
-    return name
+    return cast(WeightingName, name)
 
 
 def check_frequency_hz(frequency_hz: ArrayLike, field: str = "frequency_hz") -> np.ndarray:

@@ -12,54 +12,19 @@ Public API
 * :func:`window_rms_quantile` — quantile of the window RMS from a PSD (exact distribution).
 * :func:`window_rms_quantile_gamma` — the same with a moment-matched gamma distribution.
 
-Distribution of the 5 s mean square (derivation)
-------------------------------------------------
-Let y(t) be the weighted acceleration, a stationary zero-mean Gaussian process with
-one-sided PSD G(f) and autocovariance R(τ) = ∫₀^∞ G(f) cos(2πfτ) df. Over one window
-[0, T] the Karhunen-Loève expansion y(t) = Σₖ sqrt(λₖ) ξₖ φₖ(t), with (λₖ, φₖ) the
-eigenpairs of the covariance operator (Rφ)(t) = ∫₀^T R(t − s) φ(s) ds and ξₖ iid N(0, 1),
-gives, by orthonormality of the φₖ,
-
-    m = (1/T) ∫₀^T y² dt = Σₖ (λₖ/T) ξₖ²,
-
-a weighted sum of independent χ²(1) variables; E[m] = Σλₖ/T = R(0) = σ² and
-var[m] = 2Σλₖ²/T². The EN 12299 a_P95 is the 95th percentile of the RMS values of many
-consecutive windows; for a stationary ergodic process the empirical percentile converges to
-the 0.95 quantile of the distribution of *one* window's sqrt(m) (windows need not be long
-compared with the correlation time, and neighbouring windows may be correlated: that only
-slows the convergence, it does not bias the limit). Hence a_P95 = sqrt(q₀.₉₅(m)).
-
-Numerics (:func:`window_rms_quantile`):
-
-1. Eigenvalues by Nyström discretisation of R on a midpoint grid of n nodes on [0, T]
-   (:func:`karhunen_loeve_eigenvalues`); the matrix h·R(tᵢ − tⱼ) is symmetric Toeplitz and
-   therefore centrosymmetric, so it splits into two half-size symmetric problems. Its
-   eigenvalues are exactly the KL eigenvalues of the window mean square of the process
-   sampled at 1/h, and the trace Σλ = T·σ² is reproduced exactly.
-2. n is chosen from the bandwidth: the kernel is the part of G below f_L = n/(4T), so the
-   sampling rate n/T is four times the highest frequency kept (no aliasing). n is the
-   smallest even number ≥ 4·f₉₉·T (f₉₉: frequency below which all but 10⁻⁴ of the variance
-   lies), clipped to [32, 256]. Content above f_L (only when the cap is hit) is treated as
-   broad band: mean ∫G df and variance ∫G² df / T (the long-window Szegő limit).
-3. The largest 40 eigenvalues are kept exactly; the rest and the part above f_L are lumped
-   into one gamma variable with the same mean and variance (moment matching of a sum of
-   many small terms).
-4. The quantile: a Lugannani-Rice saddle-point solve [6] gives a starting value and the
-   saddle point s₀; it is refined by three Newton steps on the exact inversion integral
-   (Gil-Pelaez / Imhof [7] type) P(m > x) = (1/2πi)∫ M(s) e^{−sx} ds/s, M the moment
-   generating function, taken along the parabola s(t) = s₀ + κt² + it. The parabola meets
-   the real axis only at s₀, so no singularity (s = 0, s = T/(2λₖ)) is crossed, and
-   e^{−sx} makes the integrand decay like e^{−κxt²} without the oscillation of Imhof's
-   real-line integral; the trapezoid rule (200 nodes) then converges exponentially.
-
-Accuracy (measured in tests/comfort/test_window_quantile.py and test_comfort.py): against
-closed-form gamma and χ² quantiles the inversion agrees to round-off (< 1e-10 relative);
-the Ornstein-Uhlenbeck KL eigenvalues are reproduced to 4e-5 (n = 256, error ∝ 1/n);
-doubling the Nyström cap changes a_P95 by < 1e-3 (2e-5 for a 1.2 Hz + 9 Hz spectrum, 2e-3
-with a cap of 128); Monte Carlo of 20 000 exactly simulated windows agrees within 4
-binomial standard errors. Cost: about 3 ms per spectrum at n = 256 (1.2 ms of it the two
-128×128 eigenvalue problems), vectorised over the batch axis; lower ``max_nodes`` to trade
-accuracy for speed.
+Method, in short: over one window [0, T] the Karhunen-Loève expansion of a stationary
+zero-mean Gaussian process y with one-sided PSD G gives the window mean square
+m = (1/T)∫₀^T y² dt = Σₖ (λₖ/T) ξₖ², ξₖ iid N(0, 1), with λₖ the eigenvalues of the
+covariance operator on [0, T]; the EN 12299 a_P95 is sqrt(q₀.₉₅(m)). The eigenvalues come
+from a Nyström discretisation (two half-size symmetric problems, by centrosymmetry) of
+the part of G below n/(4T); the largest 40 are kept and the rest, with any content above
+the Nyström band, lumped into one moment-matched gamma term; the quantile of the sum is
+started by a Lugannani-Rice saddle-point solve [6] and refined by Newton steps on the
+exact inversion integral [7] along a parabola through the saddle point. The derivation
+and the numerics are in docs/theory.md (section 9, "EN 12299 a_P95 from a PSD"); the
+measured accuracy (10⁻³ relative at the default node cap) and the tests that measure it
+(tests/comfort/test_window_quantile.py, tests/comfort/test_comfort.py) are in
+docs/accuracy.md, section 2.
 
 References
 ----------

@@ -1,18 +1,17 @@
-"""Carbody response to random track irregularities: PSDs and RMS (eqs 63–68 of [1]).
+"""Carbody response to random track irregularities: PSDs and RMS (eqs 63-68 of [1]).
 
-PSD conventions. The paper writes variances as (1/π)∫₀^∞ G(ω) dω with G in m²/(rad/s)
-(eq 68; DESIGN.md). railride reports response spectra as the engineer's one-sided PSD per
-hertz, Gᶠ(f) = 2·G(ω = 2πf), so that variance = ∫₀^∞ Gᶠ df: since dω = 2π df,
-(1/π)∫G dω = ∫2G df. :func:`one_sided_per_hz` is the one place that converts.
-
-The track's temporal PSD is G(ω) = S(ω/V)/V (eq 64; eq 63 drops the 1/V), evaluated by
-:meth:`railride.track.spectra.TrackSpectrum.spatial_psd` at Ω = ω/V.
+The track's temporal PSD G(ω) = S(ω/V)/V (eq 64; eq 63 drops the 1/V, docs/slips.md,
+slip 3) is evaluated by :meth:`railride.track.spectra.TrackSpectrum.spatial_psd` at
+Ω = ω/V and multiplied by |Hc|² and ω⁴ (eqs 65-67). Response spectra are reported as
+one-sided PSDs per hertz, Gᶠ(f) = 2·G(ω = 2πf), so that variance = ∫₀^∞ Gᶠ df (the paper's
+eq 68 writes (1/π)∫G dω); :func:`one_sided_per_hz` is the one place that converts
+(docs/theory.md, "Response PSDs and RMS").
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -1,37 +1,30 @@
 """Reading acceleration records from CSV files and evaluating their ride comfort.
 
-File format (measured records and :func:`railride.timedomain.simulate` output alike):
+File format (measured records and :func:`railride.timedomain.simulate.simulate` output
+alike): optional ``#`` comment lines and blank lines, ignored; one header line of column
+names separated by ``,``, ``;`` or a tab (detected from the header); then one line of
+numbers per sample, all lines with the same number of fields. The time column [s] is
+``time_s``, else the first column whose name starts with ``time`` (case-insensitive); it
+must be strictly increasing and uniform (every time within 5 % of a step of the line
+t₀ + k·Δt through the first and last samples), and the sampling rate is 1/Δt. Without a
+time column the caller gives the rate (``fs_hz``, ``--fs``); with both, they must agree to
+0.1 %. Every failure raises :class:`railride.errors.DataFileError` (a ParameterError, hence
+a ValueError) naming the file, line and column where it can, the value found and what was
+expected.
 
-* optional comment lines starting with ``#`` (anywhere) and blank lines, ignored;
-* one header line of column names, separated by ``,`` (or ``;`` or a tab, detected from
-  the header), then one line of numbers per sample, all lines with the same number of
-  fields;
-* a time column in seconds, detected by name: ``time_s``, else the first column whose
-  name starts with ``time`` (case-insensitive). It must be strictly increasing and
-  uniform: every time within 5 % of a step of the straight line t₀ + k·Δt through the
-  first and last samples (this tolerates times printed with few digits, and rejects a
-  missing, repeated or shifted sample). The sampling rate is 1/Δt. A file without a time
-  column needs the rate from the caller (``fs_hz``, ``--fs``); with both, they must agree
-  to 0.1 %.
-
-Every failure raises :class:`railride.errors.DataFileError` (a ParameterError, hence a
-ValueError) whose message names the file, the line and column where it can, the value
-found and what was expected.
-
-Evaluation (:func:`evaluate_file`): the vertical column (default ``centre_acc_m_s2`` for
-a file written by ``railride simulate``, otherwise named by the caller) and optionally
-the longitudinal and lateral ones go to :func:`railride.timedomain.evaluate.evaluate_acceleration`
-(EN 12299 [1] N_MVZ / N_MV with a_P95 of 5 s windows, Sperling's Wz [2], ISO 2631-1 a_w
-[3]).
+:func:`evaluate_file` sends the vertical column (default ``centre_acc_m_s2``, as written by
+``railride simulate``) and optionally the longitudinal and lateral ones to
+:func:`railride.timedomain.evaluate.evaluate_acceleration`: EN 12299 [1] N_MVZ / N_MV,
+Sperling's Wz [2], ISO 2631-1 a_w [3] (docs/theory.md, "The same measures from a record").
 
 References
 ----------
-.. [1] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009, clause 5.2.
+.. [1] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009, clause 5.2.
 .. [2] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
-.. [3] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
-   whole-body vibration - Part 1: General requirements", ISO, 1997, clause 6.4.2.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [3] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997, clause 6.4.2.
 """
 
 from __future__ import annotations

@@ -1,37 +1,31 @@
-"""Ride comfort of the carbody on a random track: the pipeline of §§5–6 of [1].
+"""Ride comfort of the carbody on a random track: the pipeline of §§5-6 of [1].
 
-For every speed and every reference point it integrates the carbody acceleration PSD
-(eq 67) to the RMS acceleration (eq 68), the Wa·Wb-weighted RMS and the paper's comfort
-index N_MV (eqs 69–72), and adds the measures engineers use beside it: the EN 12299
-standard-method estimate N_MV = 6·a_ZP95 (vertical only, 95th percentile of 5 s RMS
-values, see :func:`railride.comfort.measures.window_rms_p95`), Sperling's Wz and the ISO 2631-1
-a_w (Wk).
+For every speed and every reference point :func:`ride_comfort` integrates the carbody
+acceleration PSD (eq 67) to the RMS acceleration (eq 68), the Wa·Wb-weighted RMS and the
+paper's comfort index N_MV (eqs 69-72), and adds the measures engineers use beside it: the
+EN 12299 [2] standard-method N_MV = 6·a_ZP95 (vertical only; see
+:func:`railride.comfort.measures.window_rms_p95` and docs/slips.md, slip 5), Sperling's Wz
+and the ISO 2631-1 [3] a_w (Wk).
+
+The integration needs no tuning: each speed is refined on nested Simpson grids until a
+conservative error estimate meets ``rtol`` for every measure and point, the partial
+response functions are solved once on the finest grid and shared by all speeds, and an
+:class:`railride.errors.AccuracyWarning` reports the accuracy reached when ``max_points``
+stops the refinement. The strategy and its tests are in docs/accuracy.md, section 1.
 
 The measures are those of :func:`railride.comfort.registry.ride_measures`: the pipeline
 integrates one weighted mean square per weighting they need, then applies each measure's
 PSD form (:class:`railride.comfort.registry.Measure`), vectorised over speeds and points.
 
-Integration that needs no tuning. The integrands are smooth but oscillate in frequency
-with the geometric filter (period V/(2(ac + ab)) in |Hf|², fast at low speed) and peak
-at the suspension and bending resonances. Each speed starts on a uniform grid of 2ᵏ + 1
-points with at least :data:`POINTS_PER_PERIOD` points per period of that oscillation,
-and the grid is halved until the composite Simpson values on h and 2h agree: the error
-estimate |S_h − S_2h| (about 15 times the asymptotic error of S_h, hence conservative)
-relative to S_h, halved for an RMS value, must be at most ``rtol`` for every measure and
-point. The partial response functions Hp± are solved once on the finest grid any speed
-needs (nested grids: refining adds only the midpoints) and shared by all speeds; only
-the geometric filter and the track PSD are evaluated per speed. If the grid would exceed
-``max_points``, a :class:`railride.errors.AccuracyWarning` gives the accuracy reached.
-
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
-.. [2] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009.
-.. [3] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure
-   to whole-body vibration - Part 1: General requirements", ISO, 1997.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
+.. [2] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009.
+.. [3] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997.
 """
 
 from __future__ import annotations
@@ -387,7 +381,7 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     npts = 3 + extra.size
     p95 = {m.name: np.full((speeds.size, npts), np.nan) for m in quantiles}
     weight_cache: dict[int, np.ndarray] = {}
-    labels: dict[str, object] = {}
+    labels: dict[str, Any] = {}
 
     def integrand(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
         if lvl not in weight_cache:

@@ -1,81 +1,40 @@
 """Ride-comfort measures from uniformly sampled acceleration time histories.
 
-The time-domain counterpart of :mod:`railride.comfort.measures`, for measured or simulated records:
+The time-domain counterpart of :mod:`railride.comfort.measures`, for measured or simulated
+records:
 
-* EN 12299 mean comfort, standard method [1]: the acceleration is weighted with the
-  digital Wb (z) or Wd (x, y) of
-  :func:`railride.comfort.digital_weighting.digital_weighting` (causal filtering from
-  rest) on the record oversampled as described below; the RMS is taken over
-  consecutive, non-overlapping 5 s windows (round(5·fs) samples of the record each,
-  i.e. m·round(5·fs) samples of the oversampled signal; a trailing incomplete window is
-  discarded); a_P95 per axis is
-  the 95th percentile of those values with numpy's default *linear* interpolation between
-  order statistics (Hyndman-Fan type 7); N_MVZ = 6·a_ZP95 and, with x and y,
-  N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²) (eq 69 of [2]).
-* Sperling's Wz [3], [4] in the spectral form of :func:`railride.comfort.measures.sperling_index`:
-  the periodogram of every complete 5 s block (rectangular window, one-sided, so that
-  Σ G df = mean square by Parseval), averaged over the blocks, weighted by B²(f) and
-  summed: Wz = (2·Σ B² G Δf)^0.15 with G in (cm s⁻²)² Hz⁻¹.
-* ISO 2631-1 a_w [5]: RMS of the Wk-weighted vertical acceleration over the whole record.
+* EN 12299 mean comfort, standard method [1]: Wb (z) / Wd (x, y) weighting, RMS over
+  consecutive 5 s windows, a_P95 per axis, N_MVZ = 6·a_ZP95 and
+  N_MV = 6·sqrt(a_XP95² + a_YP95² + a_ZP95²) (eq 69 of [2]);
+* Sperling's Wz [3], [4] in the spectral form of
+  :func:`railride.comfort.measures.sperling_index`, from averaged 5 s periodograms;
+* ISO 2631-1 a_w [5]: RMS of the Wk-weighted vertical acceleration over the record.
 
-The sampling rate must satisfy :func:`railride.comfort.digital_weighting.minimum_sample_rate_hz`
-(100 Hz for Wb, Wd, Wk): ParameterError otherwise.
+The weighting runs on the record oversampled to ``weighting_rate_hz`` (default 1000 Hz,
+:func:`weight_signal`), so that it is accurate at any sampling rate at or above
+:func:`railride.comfort.digital_weighting.minimum_sample_rate_hz` (100 Hz for Wb, Wd, Wk;
+ParameterError below). The procedure (windows, percentile interpolation, oversampling and
+edge extension) is in docs/theory.md ("The same measures from a record"); the measured
+end-to-end weighting error per weighting and sampling rate, and the tests that assert it,
+in docs/accuracy.md, section 4.
 
-Accurate weighting at any sampling rate (:func:`weight_signal`)
----------------------------------------------------------------
-The bilinear-transform filters of
-:func:`railride.comfort.digital_weighting.digital_weighting` are only accurate well below
-Nyquist: at fs = 200 Hz the digital Wb is off by 0.16 dB at 5 Hz and ~2 dB at 20 Hz.
-The time-domain weighting therefore runs at ``weighting_rate_hz`` or
-above (default 1000 Hz): the record is first oversampled by the smallest integer factor
-m = ceil(weighting_rate_hz/fs) with :func:`scipy.signal.resample_poly` (polyphase FIR,
-Kaiser window β = 5, 20·m + 1 taps at the high rate, zero phase), the weighting is
-applied at m·fs, and RMS values are taken on the oversampled signal. To keep the FIR's
-edge effects out of the record, the record is extended by its odd reflection (value and
-slope continuous) by 16 samples at each end before resampling and trimmed back after;
-the weighting filter then starts from rest at the first sample, as before. A record
-already at ≥ weighting_rate_hz is filtered as it is (m = 1).
-
-Measured end-to-end error (anti-imaging FIR × digital weighting at m·fs, against the
-analog weighting; tests/test_crossvalidation.py and tests/test_measured.py check it with
-sinusoids through :func:`evaluate_acceleration`), max |magnitude error| [dB]:
-
-============ ==== ======== =========== ============= ====================
-weighting    fs   m        0.5–20 Hz   0.5–80 Hz     0.5 Hz–0.4 fs
-============ ==== ======== =========== ============= ====================
-wb           100  10       0.063       (0.4 fs=40)   0.085
-wb           200  5        0.064       0.096         0.096
-wb           500  2        0.072       0.106         3.3 (at 200 Hz)
-wd           100  10       0.102       (0.4 fs=40)   0.102
-wd           200  5        0.100       0.104         0.104
-wd           500  2        0.092       0.114         3.3 (at 200 Hz)
-wk           100  10       0.076       (0.4 fs=40)   0.091
-wk           200  5        0.076       0.098         0.098
-wk           500  2        0.085       0.109         3.3 (at 200 Hz)
-============ ==== ======== =========== ============= ====================
-
-(default weighting_rate_hz = 1000 Hz). The errors are those of the digital weighting at
-1000 Hz (≤ 0.11 dB to its 80 Hz design limit); the anti-imaging FIR adds < 0.01 dB below
-0.4 fs. Above 80 Hz, the top of the EN 12299 / ISO 2631 evaluation band, the digital
-filter is not designed (3.3 dB at 200 Hz for fs = 500 Hz). With
-``weighting_rate_hz=2000`` the errors fall to ≤ 0.035 dB over 0.5–80 Hz (0.74 dB at
-200 Hz) at twice the cost. In RMS terms 0.11 dB is 1.3 %; for ride-comfort spectra
-dominated by 0.5–10 Hz the error is below 0.05 dB (0.6 %). Before this change the
-weighting ran at fs itself: 4.9 dB worst at fs = 200 Hz.
+Which measures are computed, and from which weighted quantity of the record, is read from
+:mod:`railride.comfort.registry` (each measure's record form); the record quantities
+(weighted signals, 5 s window RMS values, block periodograms) are computed once each.
 
 References
 ----------
-.. [1] EN 12299:2009, "Railway applications - Ride comfort for passengers - Measurement
-   and evaluation", CEN, 2009, clause 5.2.
+.. [1] Railway Applications - Ride Comfort for Passengers - Measurement and Evaluation,
+   EN 12299:2009, CEN, 2009, clause 5.2.
 .. [2] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 .. [3] E. Sperling and C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
-   Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
-.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains", PhD thesis,
-   KTH Stockholm, 2000.
-.. [5] ISO 2631-1:1997, "Mechanical vibration and shock - Evaluation of human exposure to
-   whole-body vibration - Part 1: General requirements", ISO, 1997, clause 6.4.2.
+   Schienenfahrzeugen," Glasers Annalen, vol. 80, pp. 314-320, 1956.
+.. [4] J. Forstberg, "Ride comfort and motion sickness in tilting trains," Ph.D.
+   dissertation, KTH, Stockholm, Sweden, 2000.
+.. [5] Mechanical Vibration and Shock - Evaluation of Human Exposure to Whole-Body
+   Vibration - Part 1: General Requirements, ISO 2631-1:1997, ISO, 1997, clause 6.4.2.
 """
 
 from __future__ import annotations
@@ -647,7 +606,7 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
             f"az has {z.size} samples ({z.size / fs:g} s at fs_hz={fs:g}); expected at least "
             f"one {cc.EN12299_WINDOW_S:g} s window = {n_window} samples")
     x = y = None
-    if ax is not None:
+    if ax is not None and ay is not None:
         x = _check_signal(ax, "ax")
         y = _check_signal(ay, "ay")
         if x.size != z.size or y.size != z.size:
