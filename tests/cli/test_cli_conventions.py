@@ -25,6 +25,7 @@ from railride.cli import COMMANDS, cli, common, main
 from railride.errors import ParameterError
 from railride.model.vehicle import preset
 from railride.pipeline.ride import MEASURES, ride_comfort
+from railride.pipeline.sweep import LEGACY_COLUMNS
 from railride.track.registry import TRACK_NAMES
 
 CTX = click.Context(cli, info_name="railride")
@@ -182,14 +183,18 @@ def test_track_help_comes_from_the_registry(name):
 
 
 def test_measure_help_lists_every_measure_the_library_reports():
-    keys = [key for key, _ in common.MEASURE_HELP]
+    # The help comes from the registry (railride.comfort.registry): every measure
+    # ride_comfort reports, under its canonical name or its 0.1 key, is listed in it.
+    epilog = command("comfort").epilog
     for measure in MEASURES:  # every measure ride_comfort computes is listed
-        assert any(k == measure or k.startswith(measure + "_") for k in keys), measure
+        assert measure in epilog, measure
     point = ride_comfort(preset(), 100 / 3.6, band_hz=(0.0, 2.0)).as_dict()["results"][0]
     reported = set(point["points"]["centre"]) - {"x_m", "comfort_en12299"}
-    assert set(keys) == reported
-    for name in ("comfort", "sweep"):
-        assert command(name).epilog == common.measures_help()
+    assert reported
+    for key in reported:
+        assert key in epilog, key
+    for column in LEGACY_COLUMNS:  # sweep lists the 0.1 columns it writes
+        assert column in command("sweep").epilog, column
 
 
 @pytest.mark.parametrize(("args", "library_call"), [

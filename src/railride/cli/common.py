@@ -40,7 +40,6 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_TRACK",
     "MAX_SPEEDS",
-    "MEASURE_HELP",
     "SpeedType",
     "echo_written",
     "force_folder_option",
@@ -50,7 +49,6 @@ __all__ = [
     "grid_options",
     "json_option",
     "load",
-    "measures_help",
     "one_line",
     "output_option",
     "parse_speeds",
@@ -320,27 +318,6 @@ def track_option(command: F) -> F:
     """``--track NAME|FILE.csv``, default :data:`DEFAULT_TRACK`."""
     return click.option("--track", default=DEFAULT_TRACK, show_default=True,
                         metavar="NAME|FILE.csv", help=track_help())(command)
-
-
-# >>> THE ONE PLACE where the command line's list of comfort measures comes from. <<<
-# Today's list, in the order of `railride comfort --json` (railride.pipeline.ride.MEASURES
-# plus the quantities they come with); a test checks it against that tuple. When the
-# measures registry (issue 8, item 3) lands, build MEASURE_HELP from it here instead.
-MEASURE_HELP: tuple[tuple[str, str], ...] = (
-    ("a_rms_m_s2", "RMS acceleration (eq 68) [m s⁻²]"),
-    ("a_w_rms_m_s2", "Wb-weighted RMS, EN 12299 [m s⁻²]"),
-    ("n_mv", "the paper's eq 72, 6·1.645·a_w [-]"),
-    ("a_zp95_m_s2", "95th percentile of the 5 s Wb RMS, EN 12299 [m s⁻²]"),
-    ("n_mv_en12299", "EN 12299 standard method, 6·a_ZP95, vertical only [-]"),
-    ("wz", "Sperling's index, vertical [-]"),
-    ("a_w_iso2631_m_s2", "ISO 2631-1 Wk-weighted RMS [m s⁻²]"),
-)
-"""(column or JSON key, what it is) of each comfort measure the commands report."""
-
-
-def measures_help() -> str:
-    """A help paragraph listing the comfort measures of :data:`MEASURE_HELP`."""
-    return "Measures: " + "; ".join(f"{key}: {what}" for key, what in MEASURE_HELP) + "."
 
 
 def ride_options(command: F) -> F:
