@@ -17,7 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from railride.comfort import constants as cc
+from railride.comfort import registry
 from railride.comfort.measures import comfort_verdict
+from railride.comfort.registry import Measure
 from railride.model.assembly import derived_parameters
 from railride.model.modal import Mode
 from railride.model.vehicle import SCHEMA, Vehicle
@@ -25,8 +27,9 @@ from railride.pipeline.ride import RideComfort
 from railride.units import m_s_to_kmh
 
 __all__ = [
-    "COMFORT_COLUMNS",
-    "COMFORT_PAGE_QUANTITIES",
+    "COMFORT_CSV_STEMS",
+    "COMFORT_PAGE_HEADS",
+    "COMFORT_PAGE_MEASURES",
     "MODE_HEADER",
     "VEHICLE_HEADER",
     "Table",
@@ -144,34 +147,45 @@ def mode_table(modes: Sequence[Mode]) -> bytes:
 
 
 # --------------------------------------------------------------------------- comfort
-COMFORT_COLUMNS = (
-    ("a_rms_m_s2", "a_rms", "m s^-2", "RMS acceleration, eq 68"),
-    ("a_w_rms_m_s2", "a_w_rms", "m s^-2", "Wa·Wb-weighted RMS (EN 12299 Wb), eqs 70-71"),
-    ("n_mv", "n_mv_eq72", "-", "N_MV, paper eq 72 (6·1.645·a_w)"),
-    ("a_zp95_m_s2", "a_zp95", "m s^-2", "95th percentile of 5 s RMS, EN 12299"),
-    ("n_mv_en12299", "n_mv_en12299", "-", "N_MV, EN 12299 standard method (6·a_ZP95)"),
-    ("wz", "wz", "-", "Sperling Wz, vertical"),
-    ("a_w_iso2631_m_s2", "a_w_iso2631", "m s^-2", "ISO 2631-1 Wk-weighted RMS"),
-)
-"""(RideComfort field, CSV column stem, unit, description) of ``comfort.csv``."""
+COMFORT_CSV_STEMS: dict[str, str] = {"a_wb_rms_m_s2": "a_w_rms", "n_mvz": "n_mv_en12299"}
+"""Column stems of ``comfort.csv`` that differ from the measure's canonical name less its
+unit suffix: the 0.1 column names, kept (issue 8: documented columns keep their names)."""
+
+COMFORT_PAGE_MEASURES: tuple[str, ...] = ("a_rms_m_s2", "n_mv_eq72", "n_mvz", "wz")
+"""Canonical names of the measures in the comfort table on the page (it must fit 800 px)."""
+
+COMFORT_PAGE_HEADS = {"n_mv_eq72": "N_MV eq 72", "n_mvz": "N_MV EN 12299"}
+"""Short column heads on the page where the registry's symbol is not the usual one."""
+
+
+def _csv_stem(measure: Measure) -> str:
+    return COMFORT_CSV_STEMS.get(measure.name, measure.name.removesuffix("_m_s2"))
+
+
+def _csv_unit(measure: Measure) -> str:
+    return "m s^-2" if measure.unit == "m s⁻²" else measure.unit
+
+
+def _computed(result: RideComfort) -> tuple[Measure, ...]:
+    """The registry's frequency-domain measures that ``result`` holds, in table order."""
+    return tuple(m for m in registry.ride_measures() if m.name in result.values)
 
 
 def comfort_table(result: RideComfort) -> Table:
-    """``comfort.csv``: every measure of :data:`COMFORT_COLUMNS` at every point and speed."""
+    """``comfort.csv``: every measure of the registry the result holds, per point and speed.
+
+    Columns ``<point>_<stem> [<unit>]`` per measure of
+    :func:`railride.comfort.registry.ride_measures` (stems: :data:`COMFORT_CSV_STEMS`).
+    """
     header = ["speed [km/h]", "speed [m/s]"]
     columns = [np.asarray(m_s_to_kmh(result.speed_m_s)), result.speed_m_s]
+    measures = _computed(result)
     for j, point in enumerate(result.point_names):
-        for field, stem, unit, _ in COMFORT_COLUMNS:
-            header.append(f"{point}_{stem} [{unit}]")
-            columns.append(getattr(result, field)[:, j])
+        for m in measures:
+            header.append(f"{point}_{_csv_stem(m)} [{_csv_unit(m)}]")
+            columns.append(result.values[m.name][:, j])
     return Table(tuple(header), tuple(columns))
 
-
-COMFORT_PAGE_QUANTITIES = (("a_rms_m_s2", "a_rms", "m s⁻²"),
-                           ("n_mv", "N_MV eq 72", "–"),
-                           ("n_mv_en12299", "N_MV EN 12299", "–"),
-                           ("wz", "Wz", "–"))
-"""(RideComfort field, column head, unit) of the comfort table on the page."""
 
 POINT_HEADS = {"centre": "carbody centre", "bogie1": "above bogie 1",
                "bogie2": "above bogie 2"}
@@ -185,7 +199,10 @@ def comfort_page_table(result: RideComfort, digits: int = 3) -> str:
     the EN 12299 comfort class and carry its verdict as a tooltip.
     """
     e = html.escape
-    quantities = COMFORT_PAGE_QUANTITIES
+    quantities = [(m.name, COMFORT_PAGE_HEADS.get(m.name, m.symbol),
+                   "–" if m.unit == "-" else m.unit)
+                  for m in (registry.measure(name) for name in COMFORT_PAGE_MEASURES)
+                  if m.name in result.values]
     top = '<tr><th rowspan="2">speed<br>[km/h]</th>' + "".join(
         f'<th colspan="{len(quantities)}">{e(POINT_HEADS.get(p, p))}</th>'
         for p in result.point_names) + "</tr>"
@@ -198,9 +215,9 @@ def comfort_page_table(result: RideComfort, digits: int = 3) -> str:
         cells = [f'<td class="num">{m_s_to_kmh(float(v)):g}</td>']
         for j in range(len(result.point_names)):
             for field, _, _ in quantities:
-                value = float(getattr(result, field)[i, j])
+                value = float(result.values[field][i, j])
                 extra = ""
-                if field == "n_mv_en12299" and math.isfinite(value):
+                if field == "n_mvz" and math.isfinite(value):
                     k = int(np.searchsorted(bounds, value, side="right"))
                     extra = f' c{k}" title="{e(str(comfort_verdict(value)))}'
                 cells.append(f'<td class="num{extra}">{significant(value, digits)}</td>')
