@@ -25,19 +25,27 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from railride.errors import ParameterError, describe
 from railride.frequency.geometric_filter import check_frequency, check_speed, filter_factors
-from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 
+__all__ = [
+    "CarbodyResponse",
+    "PartialResponse",
+    "ReferencePartials",
+    "carbody_response",
+    "partial_response",
+]
+
 
 def _solve_subsystem(system: Subsystem, omega: np.ndarray) -> np.ndarray:
-    """Hp = [−ω²M + iωC + K]⁻¹ [iωP + R] for every ω at once (eq 40), shape (nf, 4, 2)."""
+    """Hp = [−ω²M + iωC + K]⁻¹ [iωP + R] for every ω at once (eq 40), shape (nf, n, 2)."""
     w = omega[:, None, None]
     impedance = -(w**2) * system.mass + 1j * w * system.damping + system.stiffness
     forcing = 1j * w * system.input_damping + system.input_stiffness
@@ -49,7 +57,8 @@ class ReferencePartials:
     """Partial response functions at the reference points (eqs 49–50, 57–60).
 
     Each is complex, dimensionless (displacement per unit excitation-mode amplitude),
-    shape (nf,).
+    shape (nf,). For any vehicle, the response of w(x) at the point to unit η1±, η2±; for
+    the paper's vehicle these are the printed forms below.
 
     Attributes
     ----------
@@ -77,7 +86,11 @@ class ReferencePartials:
 
 @dataclass(frozen=True)
 class PartialResponse:
-    """Speed-independent partial response functions Hp± on one frequency grid (eq 41).
+    """Speed-independent partial response functions on one frequency grid (eq 41).
+
+    The rows are the physical coordinates q of the model (``model.coordinates``: zc, θc,
+    T2, T3, …, the bogies, the equipment); the columns the excitation modes of eqs 17–18.
+    For the paper's vehicle the rows of p± are Hp± of eq 41 (the other rows are zero).
 
     Attributes
     ----------
@@ -86,11 +99,10 @@ class PartialResponse:
     frequency_hz : numpy.ndarray
         Frequency grid [Hz], shape (nf,).
     sym : numpy.ndarray
-        Hp⁺, shape (nf, 4, 2): response of p⁺ (rows, eq 15) to unit η1⁺, η2⁺ (columns)
-        [m/m, 1/m, m/m, rad/m].
+        Response of q to unit η1⁺, η2⁺ (columns), shape (nf, nq, 2)
+        [m/m, rad/m, 1/m, …].
     anti : numpy.ndarray
-        Hp⁻, shape (nf, 4, 2): response of p⁻ (eq 16) to unit η1⁻, η2⁻
-        [rad/m, 1/m, m/m, rad/m].
+        Response of q to unit η1⁻, η2⁻, shape (nf, nq, 2).
     """
 
     model: VehicleModel
@@ -98,26 +110,44 @@ class PartialResponse:
     sym: np.ndarray
     anti: np.ndarray
 
+    def _point(self, x: float, arm: float, parity: int, column: int) -> np.ndarray:
+        """w(x) per unit excitation mode η1 (column 0) or η2 (column 1) of ``parity``.
+
+        ``arm`` is x − L/2 written exactly (0 at the centre, ±ac at the bogies) [m].
+        """
+        coefficients = self.model.carbody_shapes(np.asarray(x, dtype=float))
+        coefficients[1] = arm
+        rows = self.model.row_symmetry
+        h = self.sym if parity > 0 else self.anti
+        out: np.ndarray | None = None
+        for r, c in enumerate(coefficients):
+            if rows[r] == -parity:
+                continue  # a coordinate of the other symmetry: zero response
+            term = h[:, r, column] if r == 0 else c * h[:, r, column]
+            out = term if out is None else out + term
+        assert out is not None  # row 0 or row 1 is always kept
+        return out
+
     def reference_partials(self) -> ReferencePartials:
         """Partial response functions at the centre and above the bogies (eqs 49–60)."""
         m = self.model
-        x2_centre = float(beam.mode_shape(2, m.vehicle.carbody.length / 2,
-                                          m.vehicle.carbody.length))
+        centre, l1 = m.vehicle.carbody.length / 2, m.bogie_abscissae[0]
         ac = m.vehicle.carbody.bogie_semi_spacing
-        hp, hm = self.sym, self.anti
         return ReferencePartials(
-            centre_sym_bounce=hp[:, 0, 0] + x2_centre * hp[:, 1, 0],
-            centre_sym_pitch=hp[:, 0, 1] + x2_centre * hp[:, 1, 1],
-            bogie_sym_bounce=hp[:, 0, 0] + m.epsilon_sym * hp[:, 1, 0],
-            bogie_sym_pitch=hp[:, 0, 1] + m.epsilon_sym * hp[:, 1, 1],
-            bogie_anti_bounce=ac * hm[:, 0, 0] + m.epsilon_anti * hm[:, 1, 0],
-            bogie_anti_pitch=ac * hm[:, 0, 1] + m.epsilon_anti * hm[:, 1, 1],
+            centre_sym_bounce=self._point(centre, 0.0, 1, 0),
+            centre_sym_pitch=self._point(centre, 0.0, 1, 1),
+            bogie_sym_bounce=self._point(l1, ac, 1, 0),
+            bogie_sym_pitch=self._point(l1, ac, 1, 1),
+            bogie_anti_bounce=self._point(l1, ac, -1, 0),
+            bogie_anti_pitch=self._point(l1, ac, -1, 1),
         )
 
     def carbody(self, speed_m_s: ArrayLike) -> CarbodyResponse:
         """Carbody response functions at speed(s) ``speed_m_s`` [m/s] (eqs 42–45).
 
-        Only the geometric filter depends on speed; no system is solved here.
+        Only the geometric filter depends on speed; no system is solved here. Each
+        carbody coordinate is Σ (its response to η±)·η± with η⁺ = η0·(cc, −ss) and
+        η⁻ = iη0·(sc, cs) (eqs 30–33).
         """
         vehicle = self.model.vehicle
         speed = check_speed(speed_m_s)
@@ -127,11 +157,16 @@ class PartialResponse:
                                         vehicle.carbody.bogie_semi_spacing,
                                         vehicle.bogie.semi_wheelbase)
         hp, hm = self.sym, self.anti
-        coordinates = np.empty((4,) + cc.shape, dtype=complex)
-        coordinates[0] = hp[:, 0, 0] * cc - hp[:, 0, 1] * ss  # H1⁺, eq 42
-        coordinates[1] = 1j * (hm[:, 0, 0] * sc + hm[:, 0, 1] * cs)  # H1⁻, eq 44
-        coordinates[2] = hp[:, 1, 0] * cc - hp[:, 1, 1] * ss  # H2⁺, eq 43
-        coordinates[3] = 1j * (hm[:, 1, 0] * sc + hm[:, 1, 1] * cs)  # H2⁻, eq 45
+        rows = self.model.row_symmetry
+        coordinates = np.empty((len(rows),) + cc.shape, dtype=complex)
+        for r, parity in enumerate(rows):
+            if parity > 0:
+                coordinates[r] = hp[:, r, 0] * cc - hp[:, r, 1] * ss  # eqs 42-43
+            elif parity < 0:
+                coordinates[r] = 1j * (hm[:, r, 0] * sc + hm[:, r, 1] * cs)  # eqs 44-45
+            else:
+                coordinates[r] = (hp[:, r, 0] * cc - hp[:, r, 1] * ss
+                                  + 1j * (hm[:, r, 0] * sc + hm[:, r, 1] * cs))
         return CarbodyResponse(model=self.model, frequency_hz=self.frequency_hz,
                                speed_m_s=speed, coordinates=coordinates)
 
@@ -152,10 +187,10 @@ class CarbodyResponse:
     speed_m_s : numpy.ndarray
         Speed(s) [m/s].
     coordinates : numpy.ndarray
-        Stacked (H1⁺, H1⁻, H2⁺, H2⁻), shape ``(4,) + speed.shape + (nf,)``: carbody bounce
-        [m/m], pitch [rad/m], symmetric and antisymmetric bending coordinates [1/m]
-        (eqs 42–45); also as the properties ``bounce``, ``pitch``, ``sym_bending``,
-        ``anti_bending``.
+        Stacked carbody coordinates (zc, θc, T2, T3, …)/η0, shape
+        ``(2 + N,) + speed.shape + (nf,)``: bounce [m/m], pitch [rad/m] and the flexible
+        modes [1/m]. For the paper's vehicle (H1⁺, H1⁻, H2⁺, H2⁻) of eqs 42–45, also as
+        the properties ``bounce``, ``pitch``, ``sym_bending``, ``anti_bending``.
     """
 
     model: VehicleModel
@@ -173,20 +208,27 @@ class CarbodyResponse:
         """H1⁻, carbody pitch θc/η0 (eq 44) [rad/m]."""
         return self.coordinates[1]
 
+    def bending(self, n: int) -> np.ndarray:
+        """Tₙ/η0, the flexible-mode coordinate of paper index ``n`` (2, 3, …) [1/m]."""
+        if not 2 <= n < self.coordinates.shape[0]:
+            raise ParameterError(f"n = {describe(n)}: expected a mode index from 2 to "
+                                 f"{self.coordinates.shape[0] - 1}")
+        return self.coordinates[n]
+
     @property
     def sym_bending(self) -> np.ndarray:
-        """H2⁺, symmetric bending coordinate T2/η0 (eq 43) [1/m]."""
-        return self.coordinates[2]
+        """H2⁺, the first bending coordinate T2/η0 (eq 43) [1/m]."""
+        return self.bending(2)
 
     @property
     def anti_bending(self) -> np.ndarray:
-        """H2⁻, antisymmetric bending coordinate T3/η0 (eq 45) [1/m]."""
-        return self.coordinates[3]
+        """H2⁻, the second bending coordinate T3/η0 (eq 45) [1/m]."""
+        return self.bending(3)
 
     def at(self, x_m: ArrayLike) -> np.ndarray:
         """Displacement response Hc(x) at abscissa(e) ``x_m`` from the rear end (eq 46).
 
-        Hc = H1⁺ + (x − L/2)·H1⁻ + X2(x)·H2⁺ + X3(x)·H2⁻.
+        Hc = H1⁺ + (x − L/2)·H1⁻ + Σₙ Xₙ(x)·Tₙ/η0 (for the paper X2·H2⁺ + X3·H2⁻).
 
         Parameters
         ----------
@@ -206,12 +248,14 @@ class CarbodyResponse:
                 f"x = {describe(x[bad].ravel()[0].item())} m: expected an abscissa between 0 "
                 f"(rear end) and the carbody length {length} m"
             )
-        x2, x3 = self.model.mode_shapes(x)
-        coefficients = np.stack([np.ones_like(x), x - length / 2, x2, x3], axis=-1)
+        coefficients = self.model.carbody_shapes(x)
+        size = coefficients.shape[-1]
         if x.ndim == 0:
-            return (self.bounce + coefficients[1] * self.pitch
-                    + coefficients[2] * self.sym_bending + coefficients[3] * self.anti_bending)
-        flat = coefficients.reshape(-1, 4).astype(complex) @ self.coordinates.reshape(4, -1)
+            out = self.coordinates[0]
+            for k in range(1, size):
+                out = out + coefficients[k] * self.coordinates[k]
+            return out
+        flat = coefficients.reshape(-1, size).astype(complex) @ self.coordinates.reshape(size, -1)
         return flat.reshape(x.shape + self.bounce.shape)
 
     @property
@@ -230,8 +274,20 @@ class CarbodyResponse:
         return self.at(self.model.bogie_abscissae[1])
 
 
-def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike) -> PartialResponse:
-    """Solve both 4-DOF systems once on a frequency grid (eqs 37–41).
+Route = Literal["auto", "decoupled", "split", "coupled"]
+
+
+def _expand(model: VehicleModel, hp: np.ndarray, hm: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Hp± of the ± systems written in the rows of q (exact: entries 0 and ±1)."""
+    sym_basis, anti_basis = model.coupled.split_bases()
+    return (np.einsum("ia,fab->fib", sym_basis.expansion, hp),
+            np.einsum("ia,fab->fib", anti_basis.expansion, hm))
+
+
+def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike,
+                     route: Route = "auto") -> PartialResponse:
+    """Solve the vehicle once on a frequency grid (eqs 37–41), for any number of speeds.
 
     Parameters
     ----------
@@ -239,18 +295,33 @@ def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike) -
         The vehicle (assembled on the fly) or an already assembled model.
     frequency_hz : array_like
         Strictly increasing, non-negative frequency grid [Hz].
+    route : {"auto", "decoupled", "split", "coupled"}, optional
+        "decoupled": the paper's ± systems of eqs 21–22 (beam modes, no equipment, ideal
+        dampers); "split": the general model's symmetric and antisymmetric halves (a
+        symmetric vehicle); "coupled": the whole general model. "auto" takes the first
+        that applies, in that order.
 
     Returns
     -------
     PartialResponse
-        Hp± for every frequency; call :meth:`PartialResponse.carbody` for any speeds.
+        For every frequency; call :meth:`PartialResponse.carbody` for any speeds.
     """
     model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
     f = check_frequency(frequency_hz)
     omega = 2 * np.pi * f
-    return PartialResponse(model=model, frequency_hz=f,
-                           sym=_solve_subsystem(model.symmetric, omega),
-                           anti=_solve_subsystem(model.antisymmetric, omega))
+    chosen = model.route if route == "auto" else route
+    if chosen == "decoupled":
+        sym, anti = _expand(model, _solve_subsystem(model.symmetric, omega),
+                            _solve_subsystem(model.antisymmetric, omega))
+    elif chosen in ("split", "coupled"):
+        if chosen == "split" and model.coupled.mirror is None:
+            raise ParameterError(f"route = 'split': vehicle {model.vehicle.name!r} is not "
+                                 "symmetric about the carbody centre; expected 'coupled'")
+        sym, anti = model.coupled.excitation_partials(omega, chosen)
+    else:
+        raise ParameterError(f"route = {describe(route)}: expected one of "
+                             "'auto', 'decoupled', 'split', 'coupled'")
+    return PartialResponse(model=model, frequency_hz=f, sym=sym, anti=anti)
 
 
 def carbody_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike,

@@ -26,8 +26,22 @@ from typing import Literal
 
 import numpy as np
 
+from railride.errors import ParameterError
 from railride.model import beam
+from railride.model.carbody import CarbodyMode, carbody_modes, shape_matrix
+from railride.model.coupled import CoupledModel, build_coupled
 from railride.model.vehicle import Vehicle
+
+__all__ = [
+    "ANTISYMMETRIC_COORDINATES",
+    "SYMMETRIC_COORDINATES",
+    "DerivedParameter",
+    "Subsystem",
+    "Symmetry",
+    "VehicleModel",
+    "assemble_model",
+    "derived_parameters",
+]
 
 Symmetry = Literal["symmetric", "antisymmetric"]
 
@@ -37,7 +51,7 @@ SYMMETRIC_COORDINATES = (
     "bogie bounce, in phase (zb1+zb2)/2 [m]",
     "bogie pitch, opposed (θb1−θb2)/2 [rad]",
 )
-"""The coordinates p⁺ of eq 15, in order, with units."""
+"""The coordinates p⁺ of eq 15 (the paper's vehicle), in order, with units."""
 
 ANTISYMMETRIC_COORDINATES = (
     "carbody pitch θc [rad]",
@@ -45,31 +59,34 @@ ANTISYMMETRIC_COORDINATES = (
     "bogie bounce, opposed (zb1−zb2)/2 [m]",
     "bogie pitch, in phase (θb1+θb2)/2 [rad]",
 )
-"""The coordinates p⁻ of eq 16, in order, with units."""
+"""The coordinates p⁻ of eq 16 (the paper's vehicle), in order, with units."""
 
 
 @dataclass(frozen=True)
 class Subsystem:
-    """One of the two independent 4-DOF systems of eqs 21–22.
+    """One of the two independent systems of eqs 21–22 (4-DOF for the paper's vehicle).
+
+    Coordinates: the carbody's rigid coordinate (zc or θc), its flexible modes of that
+    symmetry (T2, T4, … or T3, T5, …), then the two bogie half-sums/differences.
 
     Attributes
     ----------
     symmetry : {"symmetric", "antisymmetric"}
         Which system.
     mass : numpy.ndarray
-        M± (4×4) [kg, kg m² or modal kg on the diagonal].
+        M± (n×n) [kg, kg m² or modal kg on the diagonal].
     damping : numpy.ndarray
-        C± (4×4) [N s/m and the matching rotational/modal units].
+        C± (n×n) [N s/m and the matching rotational/modal units].
     stiffness : numpy.ndarray
-        K± (4×4) [N/m and the matching rotational/modal units].
+        K± (n×n) [N/m and the matching rotational/modal units].
     input_damping : numpy.ndarray
-        P (4×2), multiplying η̇± [N s/m, N s].
+        P (n×2), multiplying η̇± [N s/m, N s].
     input_stiffness : numpy.ndarray
-        R (4×2), multiplying η± [N/m, N].
+        R (n×2), multiplying η± [N/m, N].
     coordinates : tuple of str
-        Names and units of the four coordinates.
+        Names and units of the n coordinates.
     energy_weights : numpy.ndarray
-        Factors (1, 1, 2, 2) turning the row-halved bogie equations back into the
+        Factors (1, …, 1, 2, 2) turning the row-halved bogie equations back into the
         system's kinetic energy, used by the modal analysis [-].
     """
 
@@ -83,16 +100,19 @@ class Subsystem:
     energy_weights: np.ndarray
 
     def state_matrix(self) -> np.ndarray:
-        """A = [[0, I], [−M⁻¹K, −M⁻¹C]] (8×8) of the free system, state [p, ṗ] [s⁻¹, s⁻²]."""
+        """A = [[0, I], [−M⁻¹K, −M⁻¹C]] (2n×2n) of the free system, state [p, ṗ] [s⁻¹, s⁻²]."""
         n = self.mass.shape[0]
         m_inv = np.linalg.inv(self.mass)
         return np.block([[np.zeros((n, n)), np.eye(n)],
                          [-m_inv @ self.stiffness, -m_inv @ self.damping]])
 
 
+Route = Literal["decoupled", "split", "coupled"]
+
+
 @dataclass(frozen=True)
 class VehicleModel:
-    """The assembled model of a vehicle: beam modes, notations of eqs 19–20, both systems.
+    """The assembled model of a vehicle: carbody modes, the general model, the ± systems.
 
     Attributes
     ----------
@@ -100,75 +120,204 @@ class VehicleModel:
         The parameters it was built from.
     bogie_abscissae : tuple of float
         (l1, l2) = (L/2 + ac, L/2 − ac), leading bogie first [m].
-    epsilon_sym : float
-        ε⁺ = X2(l1) = X2(l2) (eq 19) [-].
-    epsilon_anti : float
-        ε⁻ = X3(l1) = −X3(l2) (eq 19) [-].
-    lambda_sym : float
-        λ⁺ = X2′(l1) = −X2′(l2) (eq 20) [m⁻¹].
-    lambda_anti : float
-        λ⁻ = X3′(l1) = X3′(l2) (eq 20) [m⁻¹].
-    modal_mass : tuple of float
-        (mm2, mm3) (eq 11) [kg].
-    modal_stiffness : tuple of float
-        (km2, km3) (eq 11) [N/m].
-    modal_damping : tuple of float
-        (cm2, cm3), Kelvin–Voigt [N s/m].
-    symmetric, antisymmetric : Subsystem
-        The systems of eqs 21 and 22.
+    modes : tuple of CarbodyMode
+        The carbody's flexible modes T₂, T₃, … (beam modes of eq 2 or imported).
+    coupled : CoupledModel
+        The whole vehicle assembled element by element in physical coordinates.
+    subsystems : (Subsystem, Subsystem) or None
+        The symmetric and antisymmetric systems of eqs 21–22 for the paper's kind of
+        vehicle (beam modes, no equipment, ideal dampers); None otherwise.
     """
 
     vehicle: Vehicle
     bogie_abscissae: tuple[float, float]
-    epsilon_sym: float
-    epsilon_anti: float
-    lambda_sym: float
-    lambda_anti: float
-    modal_mass: tuple[float, float]
-    modal_stiffness: tuple[float, float]
-    modal_damping: tuple[float, float]
-    symmetric: Subsystem
-    antisymmetric: Subsystem
+    modes: tuple[CarbodyMode, ...]
+    coupled: CoupledModel
+    subsystems: tuple[Subsystem, Subsystem] | None
 
-    def mode_shapes(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Return (X2(x), X3(x)) of eq 2 at abscissae ``x`` [m] (dimensionless)."""
-        length = self.vehicle.carbody.length
-        return beam.mode_shape(2, x, length), beam.mode_shape(3, x, length)
+    @property
+    def route(self) -> Route:
+        """How the response is solved: "decoupled", "split" or "coupled".
+
+        "decoupled": the paper's ± systems of eqs 21–22; "split": the general model's
+        symmetric and antisymmetric halves (a symmetric vehicle); "coupled": the whole
+        general model.
+        """
+        if self.subsystems is not None:
+            return "decoupled"
+        return "split" if self.coupled.mirror is not None else "coupled"
+
+    def _subsystem(self, index: int) -> Subsystem:
+        if self.subsystems is None:
+            raise ParameterError(
+                f"vehicle {self.vehicle.name!r}: the ± systems of eqs 21–22 exist only for "
+                "beam modes without equipment or series dampers; use model.coupled")
+        return self.subsystems[index]
+
+    @property
+    def symmetric(self) -> Subsystem:
+        """The symmetric system of eq 21 (decoupled route only)."""
+        return self._subsystem(0)
+
+    @property
+    def antisymmetric(self) -> Subsystem:
+        """The antisymmetric system of eq 22 (decoupled route only)."""
+        return self._subsystem(1)
+
+    @property
+    def modal_mass(self) -> tuple[float, ...]:
+        """(mm2, mm3, …) of the flexible modes (eq 11) [kg]."""
+        return tuple(m.modal_mass for m in self.modes)
+
+    @property
+    def modal_stiffness(self) -> tuple[float, ...]:
+        """(km2, km3, …) (eq 11) [N/m]."""
+        return tuple(m.modal_stiffness for m in self.modes)
+
+    @property
+    def modal_damping(self) -> tuple[float, ...]:
+        """(cm2, cm3, …), Kelvin–Voigt [N s/m]."""
+        return tuple(m.modal_damping for m in self.modes)
+
+    def _first(self, symmetry: int) -> CarbodyMode:
+        for m in self.modes:
+            if m.symmetry == symmetry:
+                return m
+        raise ParameterError(f"vehicle {self.vehicle.name!r}: no "
+                             f"{'symmetric' if symmetry > 0 else 'antisymmetric'} mode")
+
+    @property
+    def epsilon_sym(self) -> float:
+        """ε⁺ = X2(l1) = X2(l2) of the first symmetric mode (eq 19) [-]."""
+        return float(self._first(1).shape(self.bogie_abscissae[0]))
+
+    @property
+    def epsilon_anti(self) -> float:
+        """ε⁻ = X3(l1) = −X3(l2) of the first antisymmetric mode (eq 19) [-]."""
+        return float(self._first(-1).shape(self.bogie_abscissae[0]))
+
+    @property
+    def lambda_sym(self) -> float:
+        """λ⁺ = X2′(l1) = −X2′(l2) (eq 20) [m⁻¹]."""
+        return float(self._first(1).shape(self.bogie_abscissae[0], derivative=1))
+
+    @property
+    def lambda_anti(self) -> float:
+        """λ⁻ = X3′(l1) = X3′(l2) (eq 20) [m⁻¹]."""
+        return float(self._first(-1).shape(self.bogie_abscissae[0], derivative=1))
+
+    @property
+    def carbody_size(self) -> int:
+        """Number of carbody coordinates (zc, θc, T₂, …), 2 + N [-]."""
+        return 2 + len(self.modes)
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        """Names (with units) of the physical coordinates q of the general model."""
+        return self.coupled.coordinates
+
+    @property
+    def row_symmetry(self) -> tuple[int, ...]:
+        """Per carbody coordinate: +1 excited only by η⁺, −1 only by η⁻, 0 by both [-]."""
+        if self.coupled.mirror is None:
+            return (0,) * self.carbody_size
+        return (1, -1, *(m.symmetry for m in self.modes))
+
+    def mode_shapes(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Return (X2(x), X3(x), …) of the flexible modes at abscissae ``x`` [m] [-]."""
+        return tuple(m.shape(x) for m in self.modes)
+
+    def carbody_shapes(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Coefficients [1, x − L/2, X2(x), …] of (zc, θc, T2, …) in w(x) (eq 46)."""
+        return shape_matrix(self.modes, x, self.vehicle.carbody.length, derivative)
 
 
-def _suspension_matrix(k_zc: float, k_xc: float, k_zb: float, modal: float,
-                       eps: float, lam: float, ac: float, ab: float, hc: float, hb: float,
-                       symmetry: Symmetry) -> np.ndarray:
-    """K± or C± of eqs 21–22 (the two share one pattern: stiffness or damping values)."""
+def _suspension_matrix(k_zc: float, k_xc: float, k_zb: float, modal: list[float],
+                       eps: list[float], lam: list[float], ac: float, ab: float, hc: float,
+                       hb: float, symmetry: Symmetry) -> np.ndarray:
+    """K± or C± of eqs 21–22 with any number of modes (stiffness or damping values).
+
+    ``eps``, ``lam`` and ``modal`` hold Xₙ(l1), Xₙ′(l1) and the modal value of each
+    flexible mode of this symmetry; with one mode this is the paper's 4×4 pattern.
+    """
+    nm = len(modal)
+    n = nm + 3
+    zb, tb = nm + 1, nm + 2
     k2 = 4 * k_zb + 2 * k_zc
     k3 = 4 * k_zb * ab**2 + 2 * k_xc * hb**2
-    coupling = k_xc * hc * hb * lam
+    out = np.zeros((n, n))
     if symmetry == "symmetric":
-        k1 = modal + 4 * k_zc * eps**2 + 4 * k_xc * hc**2 * lam**2
-        return np.array([
-            [4 * k_zc, 4 * k_zc * eps, -4 * k_zc, 0.0],
-            [4 * k_zc * eps, k1, -4 * k_zc * eps, 4 * coupling],
-            [-2 * k_zc, -2 * k_zc * eps, k2, 0.0],
-            [0.0, 2 * coupling, 0.0, k3],
-        ])
-    k4 = 4 * k_zc * ac**2 + 4 * k_xc * hc**2
-    k5 = 4 * k_zc * ac * eps + 4 * k_xc * hc**2 * lam
-    k6 = modal + 4 * k_zc * eps**2 + 4 * k_xc * hc**2 * lam**2
-    return np.array([
-        [k4, k5, -4 * k_zc * ac, 4 * k_xc * hc * hb],
-        [k5, k6, -4 * k_zc * eps, 4 * coupling],
-        [-2 * k_zc * ac, -2 * k_zc * eps, k2, 0.0],
-        [2 * k_xc * hc * hb, 2 * coupling, 0.0, k3],
-    ])
+        out[0, 0], out[0, zb] = 4 * k_zc, -4 * k_zc
+        out[zb, 0] = -2 * k_zc
+    else:
+        out[0, 0] = 4 * k_zc * ac**2 + 4 * k_xc * hc**2
+        out[0, zb], out[0, tb] = -4 * k_zc * ac, 4 * k_xc * hc * hb
+        out[zb, 0], out[tb, 0] = -2 * k_zc * ac, 2 * k_xc * hc * hb
+    for i in range(nm):
+        r = 1 + i
+        coupling = k_xc * hc * hb * lam[i]
+        if symmetry == "symmetric":
+            out[0, r] = out[r, 0] = 4 * k_zc * eps[i]
+        else:
+            out[0, r] = out[r, 0] = 4 * k_zc * ac * eps[i] + 4 * k_xc * hc**2 * lam[i]
+        out[r, r] = modal[i] + 4 * k_zc * eps[i]**2 + 4 * k_xc * hc**2 * lam[i]**2
+        for j in range(nm):
+            if j != i:
+                out[r, 1 + j] = (4 * k_zc * eps[i] * eps[j]
+                                 + 4 * k_xc * hc**2 * lam[i] * lam[j])
+        out[r, zb], out[r, tb] = -4 * k_zc * eps[i], 4 * coupling
+        out[zb, r], out[tb, r] = -2 * k_zc * eps[i], 2 * coupling
+    out[zb, zb], out[tb, tb] = k2, k3
+    return out
 
 
-def _input_matrix(k_zb: float, ab: float) -> np.ndarray:
-    """P (with czb) or R (with kzb) of eqs 21–22 (4×2)."""
-    return np.array([[0.0, 0.0], [0.0, 0.0], [4 * k_zb, 0.0], [0.0, 4 * k_zb * ab]])
+def _input_matrix(k_zb: float, ab: float, size: int) -> np.ndarray:
+    """P (with czb) or R (with kzb) of eqs 21–22 (n×2)."""
+    out = np.zeros((size, 2))
+    out[size - 2, 0], out[size - 1, 1] = 4 * k_zb, 4 * k_zb * ab
+    return out
+
+
+def _subsystems(vehicle: Vehicle, modes: tuple[CarbodyMode, ...],
+                l1: float) -> tuple[Subsystem, Subsystem]:
+    """M±, C±, K±, P and R of eqs 21–22 for beam modes, no equipment, ideal dampers."""
+    body, bog, sec, pri = vehicle.carbody, vehicle.bogie, vehicle.secondary, vehicle.primary
+    ac, ab = body.bogie_semi_spacing, bog.semi_wheelbase
+    hc, hb = sec.link_height_carbody, sec.link_height_bogie
+
+    def build(symmetry: Symmetry, sign: int, rigid: float, names: tuple[str, str, str]
+              ) -> Subsystem:
+        own = [m for m in modes if m.symmetry == sign]
+        eps = [float(m.shape(l1)) for m in own]
+        lam = [float(m.shape(l1, derivative=1)) for m in own]
+        def pattern(k_zc: float, k_xc: float, k_zb: float, modal: list[float]) -> np.ndarray:
+            return _suspension_matrix(k_zc, k_xc, k_zb, modal, eps=eps, lam=lam, ac=ac,
+                                      ab=ab, hc=hc, hb=hb, symmetry=symmetry)
+
+        size = len(own) + 3
+        return Subsystem(
+            symmetry=symmetry,
+            mass=np.diag([rigid, *(m.modal_mass for m in own), bog.mass, bog.pitch_inertia]),
+            damping=pattern(sec.vertical_damping, sec.longitudinal_damping,
+                            pri.vertical_damping, [m.modal_damping for m in own]),
+            stiffness=pattern(sec.vertical_stiffness, sec.longitudinal_stiffness,
+                              pri.vertical_stiffness, [m.modal_stiffness for m in own]),
+            input_damping=_input_matrix(pri.vertical_damping, ab, size),
+            input_stiffness=_input_matrix(pri.vertical_stiffness, ab, size),
+            coordinates=(names[0], *(m.name for m in own), names[1], names[2]),
+            energy_weights=np.array([1.0] * (size - 2) + [2.0, 2.0]),
+        )
+
+    sym, anti = SYMMETRIC_COORDINATES, ANTISYMMETRIC_COORDINATES
+    return (build("symmetric", 1, body.mass, (sym[0], sym[2], sym[3])),
+            build("antisymmetric", -1, body.pitch_inertia, (anti[0], anti[2], anti[3])))
 
 
 def assemble_model(vehicle: Vehicle) -> VehicleModel:
-    """Assemble M±, C±, K±, P and R of eqs 21–22 for ``vehicle``.
+    """Assemble the carbody modes, the general model and, if they apply, eqs 21–22.
+
+    M±, C±, K±, P and R of eqs 21–22 are built for the paper's kind of vehicle (beam
+    modes, no equipment, ideal dampers).
 
     Parameters
     ----------
@@ -178,48 +327,13 @@ def assemble_model(vehicle: Vehicle) -> VehicleModel:
     Returns
     -------
     VehicleModel
-        Beam-mode quantities (eqs 11, 19, 20) and the two 4-DOF systems.
     """
-    body, bog, sec, pri = vehicle.carbody, vehicle.bogie, vehicle.secondary, vehicle.primary
-    length, ac, ab = body.length, body.bogie_semi_spacing, bog.semi_wheelbase
-    hc, hb = sec.link_height_carbody, sec.link_height_bogie
-    l1, l2 = length / 2 + ac, length / 2 - ac
-    eps_p = float(beam.mode_shape(2, l1, length))
-    eps_m = float(beam.mode_shape(3, l1, length))
-    lam_p = float(beam.mode_shape(2, l1, length, derivative=1))
-    lam_m = float(beam.mode_shape(3, l1, length, derivative=1))
-    mm = tuple(beam.modal_mass(n, body.mass, length) for n in beam.BENDING_MODES)
-    km = tuple(beam.modal_stiffness(n, body.bending_stiffness, length)
-               for n in beam.BENDING_MODES)
-    cm = tuple(beam.modal_damping(n, body.bending_stiffness, body.bending_damping, length)
-               for n in beam.BENDING_MODES)
-    weights = np.array([1.0, 1.0, 2.0, 2.0])
-
-    def build(symmetry: Symmetry, eps: float, lam: float, idx: int, rigid: float,
-              names: tuple[str, ...]) -> Subsystem:
-        args = dict(eps=eps, lam=lam, ac=ac, ab=ab, hc=hc, hb=hb, symmetry=symmetry)
-        return Subsystem(
-            symmetry=symmetry,
-            mass=np.diag([rigid, mm[idx], bog.mass, bog.pitch_inertia]),
-            damping=_suspension_matrix(sec.vertical_damping, sec.longitudinal_damping,
-                                       pri.vertical_damping, cm[idx], **args),
-            stiffness=_suspension_matrix(sec.vertical_stiffness, sec.longitudinal_stiffness,
-                                         pri.vertical_stiffness, km[idx], **args),
-            input_damping=_input_matrix(pri.vertical_damping, ab),
-            input_stiffness=_input_matrix(pri.vertical_stiffness, ab),
-            coordinates=names,
-            energy_weights=weights,
-        )
-
-    return VehicleModel(
-        vehicle=vehicle,
-        bogie_abscissae=(l1, l2),
-        epsilon_sym=eps_p, epsilon_anti=eps_m, lambda_sym=lam_p, lambda_anti=lam_m,
-        modal_mass=mm, modal_stiffness=km, modal_damping=cm,
-        symmetric=build("symmetric", eps_p, lam_p, 0, body.mass, SYMMETRIC_COORDINATES),
-        antisymmetric=build("antisymmetric", eps_m, lam_m, 1, body.pitch_inertia,
-                            ANTISYMMETRIC_COORDINATES),
-    )
+    body = vehicle.carbody
+    l1, l2 = body.length / 2 + body.bogie_semi_spacing, body.length / 2 - body.bogie_semi_spacing
+    modes = carbody_modes(vehicle)
+    subsystems = _subsystems(vehicle, modes, l1) if vehicle.is_paper_vehicle else None
+    return VehicleModel(vehicle=vehicle, bogie_abscissae=(l1, l2), modes=modes,
+                        coupled=build_coupled(vehicle, modes), subsystems=subsystems)
 
 
 @dataclass(frozen=True)
@@ -246,30 +360,56 @@ class DerivedParameter:
 
 
 def derived_parameters(vehicle: Vehicle | VehicleModel) -> tuple[DerivedParameter, ...]:
-    """Beam and model quantities derived from the parameters (eqs 2, 11, 19, 20 of [1])."""
+    """Beam and model quantities derived from the parameters (eqs 2, 11, 19, 20 of [1]).
+
+    For beam modes: the paper's rows (f2, f3, ζ2, modal mass, stiffness and damping of
+    every mode kept, ε±, λ±) and the frequency of each further mode; for imported modes,
+    each mode's frequency, damping ratio, modal mass, stiffness and damping.
+    """
     model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
     body = model.vehicle.carbody
-    rows = (
-        ("first_bending_frequency", "f2", body.first_bending_frequency, "Hz",
-         "first (symmetric) bending frequency (eq 2)"),
-        ("antisym_bending_frequency", "f3",
-         beam.natural_frequency(3, body.bending_stiffness, body.mass, body.length), "Hz",
-         "first antisymmetric bending frequency (eq 2)"),
-        ("first_bending_damping_ratio", "ζ2", body.first_bending_damping_ratio, "-",
-         "damping ratio of the first bending mode"),
-        ("modal_mass_2", "mm2", model.modal_mass[0], "kg",
-         "modal mass, symmetric bending (eq 11)"),
-        ("modal_mass_3", "mm3", model.modal_mass[1], "kg",
-         "modal mass, antisymmetric bending (eq 11)"),
-        ("modal_stiffness_2", "km2", model.modal_stiffness[0], "N/m",
-         "modal stiffness, symmetric bending (eq 11)"),
-        ("modal_stiffness_3", "km3", model.modal_stiffness[1], "N/m",
-         "modal stiffness, antisymmetric bending (eq 11)"),
-        ("modal_damping_2", "cm2", model.modal_damping[0], "N*s/m", "modal damping (µI/EI)·km2"),
-        ("modal_damping_3", "cm3", model.modal_damping[1], "N*s/m", "modal damping (µI/EI)·km3"),
-        ("epsilon_sym", "ε+", model.epsilon_sym, "-", "X2 at the bogies (eq 19)"),
-        ("epsilon_anti", "ε-", model.epsilon_anti, "-", "X3 at bogie 1 (eq 19)"),
-        ("lambda_sym", "λ+", model.lambda_sym, "1/m", "X2′ at bogie 1 (eq 20)"),
-        ("lambda_anti", "λ-", model.lambda_anti, "1/m", "X3′ at the bogies (eq 20)"),
-    )
-    return tuple(DerivedParameter(k, s, float(v), u, m) for k, s, v, u, m in rows)
+    rows: list[tuple[str, str, float, str, str]] = []
+    if model.vehicle.carbody_modes:
+        for m, table in zip(model.modes, model.vehicle.carbody_modes, strict=True):
+            n = m.index
+            rows += [
+                (f"mode_frequency_{n}", f"f{n}", table.frequency, "Hz",
+                 f"natural frequency of imported mode T{n}"),
+                (f"mode_damping_ratio_{n}", f"ζ{n}", table.damping_ratio, "-",
+                 f"damping ratio of imported mode T{n}"),
+                (f"modal_mass_{n}", f"mm{n}", m.modal_mass, "kg", "modal mass, as tabulated"),
+                (f"modal_stiffness_{n}", f"km{n}", m.modal_stiffness, "N/m", "ω²·mm"),
+                (f"modal_damping_{n}", f"cm{n}", m.modal_damping, "N*s/m", "2ζω·mm"),
+            ]
+        return tuple(DerivedParameter(k, s, float(v), u, t) for k, s, v, u, t in rows)
+    indices = [m.index for m in model.modes]
+    rows.append(("first_bending_frequency", "f2", body.first_bending_frequency, "Hz",
+                 "first (symmetric) bending frequency (eq 2)"))
+    if 3 in indices:
+        rows.append(("antisym_bending_frequency", "f3",
+                     beam.natural_frequency(3, body.bending_stiffness, body.mass, body.length),
+                     "Hz", "first antisymmetric bending frequency (eq 2)"))
+    rows.append(("first_bending_damping_ratio", "ζ2", body.first_bending_damping_ratio, "-",
+                 "damping ratio of the first bending mode"))
+    kind = {1: "symmetric", -1: "antisymmetric"}
+    for key, symbol, values, unit, text in (
+            ("modal_mass", "mm", model.modal_mass, "kg", "modal mass, {} bending (eq 11)"),
+            ("modal_stiffness", "km", model.modal_stiffness, "N/m",
+             "modal stiffness, {} bending (eq 11)"),
+            ("modal_damping", "cm", model.modal_damping, "N*s/m", "modal damping (µI/EI)·km{}")):
+        for m, value in zip(model.modes, values, strict=True):
+            note = str(m.index) if key == "modal_damping" else kind[m.symmetry]
+            rows.append((f"{key}_{m.index}", f"{symbol}{m.index}", value, unit,
+                         text.format(note)))
+    if 3 in indices:
+        rows += [
+            ("epsilon_sym", "ε+", model.epsilon_sym, "-", "X2 at the bogies (eq 19)"),
+            ("epsilon_anti", "ε-", model.epsilon_anti, "-", "X3 at bogie 1 (eq 19)"),
+            ("lambda_sym", "λ+", model.lambda_sym, "1/m", "X2′ at bogie 1 (eq 20)"),
+            ("lambda_anti", "λ-", model.lambda_anti, "1/m", "X3′ at the bogies (eq 20)"),
+        ]
+    for n in indices[2:]:
+        rows.append((f"bending_frequency_{n}", f"f{n}",
+                     beam.natural_frequency(n, body.bending_stiffness, body.mass, body.length),
+                     "Hz", f"bending frequency of mode n = {n} (eq 2)"))
+    return tuple(DerivedParameter(k, s, float(v), u, t) for k, s, v, u, t in rows)

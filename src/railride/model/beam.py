@@ -25,10 +25,35 @@ from scipy.optimize import brentq
 
 from railride.errors import ParameterError
 
+__all__ = [
+    "BENDING_MODES",
+    "bending_damping_from_ratio",
+    "bending_stiffness_from_frequency",
+    "eigenvalue",
+    "mode_indices",
+    "modal_damping",
+    "modal_mass",
+    "modal_stiffness",
+    "mode_shape",
+    "natural_frequency",
+]
+
 BENDING_MODES = (2, 3)
-"""Bending-mode indices used by the model (paper notation) [-]."""
+"""Bending-mode indices of the paper's model (paper notation) [-]; see :func:`mode_indices`."""
 
 _QUADRATURE_POINTS = 64  # Gauss-Legendre nodes for eq 11; exact to round-off for n <= 3
+_PRINTED_FORM_UP_TO = 3  # eq 2 as printed for n <= 3 (today's numbers); stable form above
+
+
+def mode_indices(count: int) -> tuple[int, ...]:
+    """Paper indices n = 2 … count + 1 of the first ``count`` free-free bending modes [-].
+
+    Even n are symmetric about the carbody centre, odd n antisymmetric;
+    ``mode_indices(2) == BENDING_MODES``.
+    """
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise ParameterError(f"bending_modes = {count!r}: expected an integer >= 1")
+    return tuple(range(2, int(count) + 2))
 
 
 def _check_mode(n: int) -> int:
@@ -93,6 +118,8 @@ def mode_shape(n: int, x: ArrayLike, length: float, derivative: int = 0) -> np.n
     beta = eigenvalue(n) / length
     gamma = _shape_coefficient(n)
     bx = beta * np.asarray(x, dtype=float)
+    if n > _PRINTED_FORM_UP_TO:
+        return _stable_shape(n, bx, beta, derivative)
     s, sh, c, ch = np.sin(bx), np.sinh(bx), np.cos(bx), np.cosh(bx)
     if derivative == 0:
         return s + sh + gamma * (c + ch)
@@ -101,9 +128,30 @@ def mode_shape(n: int, x: ArrayLike, length: float, derivative: int = 0) -> np.n
     return beta**2 * (-s + sh + gamma * (-c + ch))
 
 
+def _stable_shape(n: int, bx: np.ndarray, beta: float, derivative: int) -> np.ndarray:
+    """Eq 2 without the cancellation of sinh and γ·cosh (which loses e^{βL} of precision).
+
+    sinh βx + γ cosh βx = ½[(1 + γ)e^{βx} − (1 − γ)e^{−βx}] with
+    1 + γ = (cos βL − sin βL − e^{−βL})/(cos βL − cosh βL), small, computed without
+    cancellation; likewise for the derivatives.
+    """
+    bl = eigenvalue(n)
+    gamma = _shape_coefficient(n)
+    one_plus = (np.cos(bl) - np.sin(bl) - np.exp(-bl)) / (np.cos(bl) - np.cosh(bl))
+    one_minus = 2.0 - one_plus
+    grow = 0.5 * one_plus * np.exp(bx)    # ½(1+γ)e^{βx}
+    decay = 0.5 * one_minus * np.exp(-bx)  # ½(1−γ)e^{−βx}
+    s, c = np.sin(bx), np.cos(bx)
+    if derivative == 0:   # s + γc + sh + γch
+        return s + gamma * c + grow - decay
+    if derivative == 1:   # β(c − γs + ch + γsh)
+        return beta * (c - gamma * s + grow + decay)
+    return beta**2 * (-s - gamma * c + grow - decay)  # β²(−s − γc + sh + γch)
+
+
 def _integrate(n: int, length: float, derivative: int) -> float:
     """Gauss–Legendre quadrature of (d^k Xₙ/dx^k)² over [0, L]."""
-    nodes, weights = np.polynomial.legendre.leggauss(_QUADRATURE_POINTS)
+    nodes, weights = np.polynomial.legendre.leggauss(max(_QUADRATURE_POINTS, 16 * n))
     x = 0.5 * length * (nodes + 1.0)
     values = mode_shape(n, x, length, derivative)
     return float(0.5 * length * np.sum(weights * values**2))

@@ -1,4 +1,4 @@
-"""Modal analysis of the two 4-DOF systems (eqs 21–22 of [1]) from their state space.
+"""Modal analysis of the vehicle (the ± systems of eqs 21–22 of [1], or the general model).
 
 For each system, the state x = [p, ṗ] obeys ẋ = A x with
 A = [[0, I], [−M⁻¹K, −M⁻¹C]]. Each complex eigenvalue pair λ = −ζωₙ ± iωₙ√(1−ζ²) gives a
@@ -8,6 +8,13 @@ overdamped (non-oscillating) mode, reported with ζ ≥ 1 as ``overdamped``.
 The dominant coordinate of a mode is the one holding the largest share of its kinetic
 energy, Σ wᵢ Mᵢᵢ|φᵢ|² (the weights wᵢ = 1, 1, 2, 2 restore the two bogies halved in rows
 3–4 of eqs 21–22).
+
+A vehicle outside the paper's model (imported modes, equipment, series dampers) is analysed
+from the state space of the general model in physical coordinates
+(:meth:`railride.model.coupled.CoupledModel.free_state_matrix`), with one internal state
+per series damper; each mode is labelled by its dominant coordinate (rigid bounce or pitch,
+bending/imported mode n, bogie bounce or pitch, equipment name) and, for a symmetric
+vehicle, by its symmetry (the sign of the mirror image of its shape).
 
 References
 ----------
@@ -23,7 +30,13 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
+from railride.model.coupled import CoupledModel
 from railride.model.vehicle import Vehicle
+
+__all__ = ["Mode", "modal_analysis"]
+
+MAX_PAIRED_REAL_ROOTS = 8
+"""Real roots paired into overdamped modes up to this number; beyond, each is reported."""
 
 
 @dataclass(frozen=True)
@@ -33,7 +46,8 @@ class Mode:
     Attributes
     ----------
     symmetry : str
-        ``"symmetric"`` or ``"antisymmetric"``.
+        ``"symmetric"`` or ``"antisymmetric"``; ``"none"`` for a mode of an asymmetric
+        vehicle.
     frequency_hz : float
         Undamped natural frequency |λ|/(2π) [Hz].
     damped_frequency_hz : float
@@ -43,7 +57,7 @@ class Mode:
     dominant_coordinate : str
         Name (and unit) of the coordinate with the largest kinetic-energy share.
     energy_share : tuple of float
-        Kinetic-energy share of each of the four coordinates [-], summing to 1.
+        Kinetic-energy share of each coordinate of its system [-], summing to 1.
     overdamped : bool
         True for a non-oscillating mode (real eigenvalues).
     """
@@ -69,8 +83,8 @@ def _best_pairing(items: list[int], shapes: dict[int, np.ndarray]) -> list[tuple
     best: tuple[float, list[tuple[int, int]]] = (-1.0, [])
     for k, other in enumerate(rest):
         tail = _best_pairing(rest[:k] + rest[k + 1:], shapes)
-        score = abs(float(shapes[first] @ shapes[other])) * np.prod(
-            [abs(float(shapes[a] @ shapes[b])) for a, b in tail])
+        score = abs(float(shapes[first] @ shapes[other])) * float(np.prod(
+            [abs(float(shapes[a] @ shapes[b])) for a, b in tail]))
         if score > best[0]:
             best = (score, [(first, other), *tail])
     return best[1]
@@ -118,6 +132,56 @@ def _modes_of(system: Subsystem) -> list[Mode]:
     return sorted(modes, key=lambda m: m.frequency_hz)
 
 
+def _coupled_symmetry(coupled: CoupledModel, shape: np.ndarray) -> str:
+    if coupled.mirror is None:
+        return "none"
+    plus = np.linalg.norm(coupled.mirror @ shape - shape)
+    minus = np.linalg.norm(coupled.mirror @ shape + shape)
+    return "symmetric" if plus <= minus else "antisymmetric"
+
+
+def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
+    a, n = coupled.free_state_matrix()
+    eigval, eigvec = np.linalg.eig(a)
+    weights = np.diag(coupled.mass)
+    modes: list[Mode] = []
+
+    def mode(shape: np.ndarray, energy: np.ndarray, freq: float, damped: float, zeta: float,
+             overdamped: bool) -> Mode:
+        share = energy / energy.sum()
+        return Mode(symmetry=_coupled_symmetry(coupled, shape), frequency_hz=freq,
+                    damped_frequency_hz=damped, damping_ratio=zeta,
+                    dominant_coordinate=coupled.coordinates[int(np.argmax(share))],
+                    energy_share=tuple(float(x) for x in share), overdamped=overdamped)
+
+    real = [i for i in range(a.shape[0]) if abs(eigval[i].imag) <= 1e-9 * abs(eigval[i])]
+    for i in range(a.shape[0]):
+        lam = eigval[i]
+        if i in real or lam.imag < 0:
+            continue
+        shape = eigvec[:n, i] / eigvec[np.argmax(np.abs(eigvec[:n, i])), i]
+        modes.append(mode(shape.real, weights * np.abs(eigvec[:n, i]) ** 2,
+                          float(abs(lam) / (2 * np.pi)), float(lam.imag / (2 * np.pi)),
+                          float(-lam.real / abs(lam)), False))
+    # Real roots: overdamped pairs as for the ± systems (a series damper adds one real root
+    # each, its relaxation; too many roots to pair are reported one by one, ζ = 1).
+    moving = [i for i in real if np.linalg.norm(eigvec[:n, i]) > 1e-12 and eigval[i] != 0]
+    if len(moving) % 2 == 0 and len(moving) <= MAX_PAIRED_REAL_ROOTS:
+        shapes = {i: np.sqrt(weights) * eigvec[:n, i].real for i in moving}
+        shapes = {i: v / np.linalg.norm(v) for i, v in shapes.items()}
+        for a_idx, b_idx in _best_pairing(sorted(moving), shapes):
+            la, lb = eigval[a_idx].real, eigval[b_idx].real
+            wn = np.sqrt(la * lb)
+            energy = weights * (np.abs(eigvec[:n, a_idx]) ** 2 + np.abs(eigvec[:n, b_idx]) ** 2)
+            modes.append(mode(eigvec[:n, a_idx].real, energy, float(wn / (2 * np.pi)), 0.0,
+                              float(-(la + lb) / (2 * wn)), True))
+    else:
+        for i in moving:
+            modes.append(mode(eigvec[:n, i].real, weights * np.abs(eigvec[:n, i]) ** 2,
+                              float(abs(eigval[i]) / (2 * np.pi)), 0.0, 1.0, True))
+    return sorted(modes, key=lambda m: m.frequency_hz)
+
+
 def modal_analysis(vehicle: Vehicle | VehicleModel) -> list[Mode]:
     """Natural frequency, damping ratio and dominant coordinate of every mode.
 
@@ -129,7 +193,11 @@ def modal_analysis(vehicle: Vehicle | VehicleModel) -> list[Mode]:
     Returns
     -------
     list of Mode
-        The symmetric modes then the antisymmetric ones, each by increasing frequency.
+        For the paper's kind of vehicle, the symmetric modes then the antisymmetric ones,
+        each by increasing frequency; otherwise every mode of the general model by
+        increasing frequency.
     """
     model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
-    return _modes_of(model.symmetric) + _modes_of(model.antisymmetric)
+    if model.route == "decoupled":
+        return _modes_of(model.symmetric) + _modes_of(model.antisymmetric)
+    return _modes_of_coupled(model.coupled)

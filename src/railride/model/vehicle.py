@@ -34,6 +34,7 @@ from typing import Any, Literal
 
 from railride.errors import ParameterError, VehicleFileError, describe
 from railride.model import beam
+from railride.model.components import Equipment, TabulatedMode, check_coverage, split_components
 from railride.units import to_si
 
 Rule = Literal["positive", "non-negative", "any"]
@@ -246,6 +247,12 @@ class Vehicle:
 
     Build one with :func:`load_vehicle`, :func:`preset`, :meth:`from_mapping` or directly;
     every construction (including :func:`dataclasses.replace`) is validated.
+
+    The fields after ``primary`` are the optional components of
+    :mod:`railride.model.components`; their defaults give the paper's vehicle:
+    ``bending_modes`` beam modes kept (n = 2 … bending_modes + 1), ``carbody_modes``
+    imported FE modes (used instead of the beam when given), ``equipment`` items, and the
+    series stiffness of each vertical damper [N m⁻¹] (infinite: an ideal damper).
     """
 
     name: str
@@ -253,6 +260,11 @@ class Vehicle:
     bogie: Bogie
     secondary: Secondary
     primary: Primary
+    bending_modes: int = 2
+    carbody_modes: tuple[TabulatedMode, ...] = ()
+    equipment: tuple[Equipment, ...] = ()
+    secondary_damper_series_stiffness: float = math.inf
+    primary_damper_series_stiffness: float = math.inf
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -262,6 +274,28 @@ class Vehicle:
                 f"bogie.semi_wheelbase = {self.bogie.semi_wheelbase!r}: expected less than "
                 f"carbody.bogie_semi_spacing ({self.carbody.bogie_semi_spacing!r} m)"
             )
+        self._check_components()
+
+    def _check_components(self) -> None:
+        count = self.bending_modes
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise ParameterError(f"bending_modes = {describe(count)}: expected an integer "
+                                 ">= 1 (2 = the paper's model)")
+        for section in ("secondary", "primary"):
+            ks = getattr(self, f"{section}_damper_series_stiffness")
+            if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
+                raise ParameterError(f"{section}.vertical_damper_series_stiffness = "
+                                     f"{describe(ks)}: expected a positive value [N/m]")
+        length, ac = self.carbody.length, self.carbody.bogie_semi_spacing
+        check_coverage(length, (length / 2 + ac, length / 2 - ac), self.carbody_modes,
+                       self.equipment)
+
+    @property
+    def is_paper_vehicle(self) -> bool:
+        """True for the paper's model: beam modes, no equipment, ideal dampers."""
+        return (not self.carbody_modes and not self.equipment
+                and math.isinf(self.secondary_damper_series_stiffness)
+                and math.isinf(self.primary_damper_series_stiffness))
 
     def replace(self, **changes: float) -> Vehicle:
         """Return a copy with parameters changed, named ``section__key``.
@@ -319,7 +353,9 @@ class Vehicle:
         """
         prefix = f"{source}: "
         try:
-            return _from_mapping(cls, data)
+            base, components = split_components(data)
+            vehicle = _from_mapping(cls, base)
+            return dataclasses.replace(vehicle, **components) if components else vehicle
         except ParameterError as exc:
             raise VehicleFileError(prefix + str(exc)) from None
 
