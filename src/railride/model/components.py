@@ -108,11 +108,12 @@ class TabulatedMode:
             bad = ~np.isfinite(values)
             if np.any(bad):
                 raise ParameterError(f"{field}.{name}[{int(np.argmax(bad))}] = "
-                                     f"{values[bad][0]!r}: expected a finite number")
+                                     f"{float(values[bad][0])!r}: expected a finite number")
         if np.any(np.diff(x) <= 0):
             i = int(np.argmax(np.diff(x) <= 0))
-            raise ParameterError(f"{field}.x[{i + 1}] = {x[i + 1]!r}: expected stations in "
-                                 f"strictly ascending order (previous {x[i]!r} m)")
+            raise ParameterError(f"{field}.x[{i + 1}] = {float(x[i + 1])!r}: expected "
+                                 f"stations in strictly ascending order (previous "
+                                 f"{float(x[i])!r} m)")
         if not np.any(shape != 0):
             raise ParameterError(f"{field}.shape: all zero; expected a mode shape [-]")
 
@@ -151,7 +152,7 @@ class Equipment:
                                  "non-empty string")
         _number(f"{field}.mass", self.mass, "kg", "positive")
         _number(f"{field}.position", self.position, "m", "any")
-        _number(f"{field}.stiffness", self.stiffness, "N/m", "non-negative")
+        _number(f"{field}.stiffness", self.stiffness, "N/m", "positive")
         _number(f"{field}.damping", self.damping, "N*s/m", "non-negative")
 
 
@@ -302,4 +303,4 @@ def check_coverage(length: float, pivots: tuple[float, float],
             if not lo <= point <= hi:
                 raise ParameterError(
                     f"carbody.mode[{i}].x = [{lo!r} … {hi!r}] m: expected stations covering "
-                    f"{what} at x = {point!r} m")
+                    f"{what} at x = {point:.6g} m")

@@ -163,10 +163,11 @@ def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
         modes.append(mode(shape.real, weights * np.abs(eigvec[:n, i]) ** 2,
                           float(abs(lam) / (2 * np.pi)), float(lam.imag / (2 * np.pi)),
                           float(-lam.real / abs(lam)), False))
-    # Real roots: overdamped pairs as for the ± systems (a series damper adds one real root
-    # each, its relaxation; too many roots to pair are reported one by one, ζ = 1).
+    # Real roots: overdamped pairs as for the ± systems. A series damper adds one real root
+    # (its relaxation), so with series dampers, or too many roots to pair, each real root
+    # is reported on its own, |λ|/(2π) with ζ = 1.
     moving = [i for i in real if np.linalg.norm(eigvec[:n, i]) > 1e-12 and eigval[i] != 0]
-    if len(moving) % 2 == 0 and len(moving) <= MAX_PAIRED_REAL_ROOTS:
+    if a.shape[0] == 2 * n and len(moving) % 2 == 0 and len(moving) <= MAX_PAIRED_REAL_ROOTS:
         shapes = {i: np.sqrt(weights) * eigvec[:n, i].real for i in moving}
         shapes = {i: v / np.linalg.norm(v) for i, v in shapes.items()}
         for a_idx, b_idx in _best_pairing(sorted(moving), shapes):
