@@ -1,5 +1,7 @@
 """Response functions: physical limits and the paper's alternative routes (eqs 46–61)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -109,3 +111,15 @@ def test_abscissa_outside_carbody(coach):
     r = carbody_response(coach, [1.0], 10.0)
     with pytest.raises(ParameterError, match=r"x = 27.0 m: expected an abscissa between 0"):
         r.at(27.0)
+
+
+def test_mode_contributions_sum_to_the_response(coach):
+    vehicle = dataclasses.replace(coach, bending_modes=4)
+    resp = partial_response(vehicle, np.linspace(0, 20, 41)).carbody([20.0, 50.0])
+    x = np.array([3.7, 13.2, 22.7])
+    terms = resp.contributions(x)
+    assert terms.shape == (6, 3, 2, 41)
+    assert_allclose(terms.sum(axis=0), resp.at(x), rtol=1e-13, atol=1e-15)
+    # the antisymmetric terms vanish at the centre of a symmetric carbody
+    assert np.abs(terms[1, 1]).max() == 0.0 and np.abs(terms[3, 1]).max() < 1e-12
+    assert_allclose(resp.contributions(13.2).sum(axis=0), resp.centre, rtol=1e-13)

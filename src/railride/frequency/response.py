@@ -258,6 +258,27 @@ class CarbodyResponse:
         flat = coefficients.reshape(-1, size).astype(complex) @ self.coordinates.reshape(size, -1)
         return flat.reshape(x.shape + self.bounce.shape)
 
+    def contributions(self, x_m: ArrayLike) -> np.ndarray:
+        """Each carbody coordinate's term of Hc(x) (eq 46): Hc(x) is their sum.
+
+        Parameters
+        ----------
+        x_m : float or array_like
+            Abscissa(e), 0 ≤ x ≤ L [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(2 + N,) + x.shape + speed.shape + (nf,)``: bounce, (x − L/2)·pitch and
+            Xₙ(x)·Tₙ per unit irregularity [-]; order as ``model.coordinates``. The
+            acceleration PSD of one term is ω⁴|term|²·G (eq 67).
+        """
+        x = np.asarray(x_m, dtype=float)
+        self.at(x)  # checks the abscissae
+        coefficients = np.moveaxis(self.model.carbody_shapes(x), -1, 0)
+        extra = (None,) * self.bounce.ndim
+        return coefficients[(...,) + extra] * self.coordinates[(slice(None),) + (None,) * x.ndim]
+
     @property
     def centre(self) -> np.ndarray:
         """Hcm, response at the carbody centre x = L/2 (eq 47) [-]."""
