@@ -97,21 +97,50 @@ class CoupledModel:
     mirror: np.ndarray | None
 
     def _groups(self) -> tuple[list[DynamicStiffness], np.ndarray, np.ndarray]:
-        """Laws and, per law, Σ b bᵀ (g, nq, nq) and Σ b aᵀ (g, nq, 4)."""
-        laws: list[DynamicStiffness] = []
+        """Laws and, per law, Σ b bᵀ (g, nq, nq) and Σ b aᵀ (g, nq, 4).
+
+        Every Kelvin–Voigt element is gathered into the first two laws, unit stiffness and
+        unit damping (so that Z = −ω²M + K + iωC + Σ series terms costs two products);
+        each series law keeps its own group.
+        """
         n = len(self.coordinates)
-        stiff: list[np.ndarray] = []
-        force: list[np.ndarray] = []
+        laws: list[DynamicStiffness] = [DynamicStiffness(1.0), DynamicStiffness(0.0, 1.0)]
+        stiff = [np.zeros((n, n)), np.zeros((n, n))]
+        force = [np.zeros((n, 4)), np.zeros((n, 4))]
         for e in self.elements:
+            bb = np.outer(e.connection, e.connection)
+            ba = np.zeros((n, 4))
+            if e.axle is not None:
+                ba[:, e.axle] = e.connection
+            if e.law.is_ideal:
+                for g, value in ((0, e.law.stiffness), (1, e.law.damping)):
+                    stiff[g] += value * bb
+                    force[g] += value * ba
+                continue
             if e.law not in laws:
                 laws.append(e.law)
                 stiff.append(np.zeros((n, n)))
                 force.append(np.zeros((n, 4)))
             g = laws.index(e.law)
-            stiff[g] += np.outer(e.connection, e.connection)
-            if e.axle is not None:
-                force[g][:, e.axle] += e.connection
+            stiff[g] += bb
+            force[g] += ba
         return laws, np.array(stiff), np.array(force)
+
+    def _impedance(self, omega: np.ndarray, laws: list[DynamicStiffness], stiff: np.ndarray,
+                   force: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Z(ω) = −ω²M + Σ_g s_g(ω)·B_g and G(ω) = Σ_g s_g(ω)·A_g for every ω."""
+        w = np.asarray(omega, dtype=float)
+        z = np.empty((w.size,) + stiff.shape[1:], dtype=complex)
+        z.real, z.imag = stiff[0], 0.0
+        np.multiply(w[:, None, None], stiff[1], out=z.imag)
+        rows, cols = np.nonzero(mass)
+        z.real[:, rows, cols] -= w[:, None] ** 2 * mass[rows, cols]
+        g = force[0] + 1j * w[:, None, None] * force[1]
+        if len(laws) > 2:  # the series laws: one matrix product for every frequency
+            s = np.stack([law.at(w) for law in laws[2:]], axis=-1)  # (nf, ns)
+            z += (s @ stiff[2:].reshape(len(laws) - 2, -1)).reshape(z.shape)
+            g += (s @ force[2:].reshape(len(laws) - 2, -1)).reshape(g.shape)
+        return z, g
 
     def axle_partials(self, omega: np.ndarray) -> np.ndarray:
         """H = Z⁻¹G, response of q to a unit irregularity under each axle, (nf, nq, 4).
@@ -122,10 +151,7 @@ class CoupledModel:
             Angular frequencies [rad s⁻¹], shape (nf,).
         """
         laws, stiff, force = self._groups()
-        s = np.stack([law.at(omega) for law in laws], axis=-1)  # (nf, g)
-        w2 = (np.asarray(omega) ** 2)[:, None, None]
-        z = -w2 * self.mass + np.tensordot(s, stiff, axes=(1, 0))
-        return np.linalg.solve(z, np.tensordot(s, force, axes=(1, 0)))
+        return np.linalg.solve(*self._impedance(omega, laws, stiff, force, self.mass))
 
     def split_bases(self) -> tuple[SplitBasis, SplitBasis]:
         """The symmetric and antisymmetric coordinates (needs a symmetric vehicle)."""
@@ -172,18 +198,17 @@ class CoupledModel:
         """
         if route == "coupled":
             h = self.axle_partials(omega)
-            return h @ SYMMETRIC_MODE_SIGNS.T, h @ ANTISYMMETRIC_MODE_SIGNS.T
+            flat = h.reshape(-1, 4)  # one product for all frequencies
+            return ((flat @ SYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)),
+                    (flat @ ANTISYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)))
         laws, stiff, force = self._groups()
-        s = np.stack([law.at(omega) for law in laws], axis=-1)
-        w2 = (np.asarray(omega) ** 2)[:, None, None]
         halves = []
         for basis in self.split_bases():
             t, wt = basis.expansion, basis.row_weights[:, None]
             m = wt * (t.T @ self.mass @ t)
             k = wt * np.einsum("ia,gij,jb->gab", t, stiff, t)
             g = wt * np.einsum("ia,gij,bj->gab", t, force, basis.signs)
-            z = -w2 * m + np.tensordot(s, k, axes=(1, 0))
-            p = np.linalg.solve(z, np.tensordot(s, g, axes=(1, 0)))
+            p = np.linalg.solve(*self._impedance(omega, laws, k, g, m))
             halves.append(np.einsum("ia,fab->fib", t, p))
         return halves[0], halves[1]
 
