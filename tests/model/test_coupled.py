@@ -117,7 +117,11 @@ def test_modal_analysis_labels_every_mode_of_a_general_vehicle(coach):
     for name in ("carbody bounce zc [m]", "carbody pitch θc [rad]",
                  "symmetric bending T2 [-]", "antisymmetric bending T3 [-]",
                  "symmetric bending T4 [-]", "antisymmetric bending T7 [-]",
-                 "equipment middle bounce [m]"):
+                 "equipment middle bounce [m]",
+                 # a symmetric vehicle: the half-sums and half-differences of eqs 15-16
+                 "bogie bounce, in phase (zb1+zb2)/2 [m]", "bogie bounce, opposed (zb1−zb2)/2 [m]",
+                 "bogie pitch, opposed (θb1−θb2)/2 [rad]",
+                 "equipment left bounce and equipment right bounce, opposed [m]"):
         assert name in labels, name
     assert {m.symmetry for m in modes} <= {"symmetric", "antisymmetric"}
     # the state matrix's eigenvalues: every root of the 2·nq system is accounted for

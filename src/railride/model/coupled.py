@@ -35,6 +35,7 @@ from typing import Literal
 
 import numpy as np
 
+from railride.errors import ParameterError
 from railride.frequency.geometric_filter import ANTISYMMETRIC_MODE_SIGNS, SYMMETRIC_MODE_SIGNS
 from railride.model.carbody import CarbodyMode, shape_matrix
 from railride.model.elements import DynamicStiffness, Element
@@ -63,11 +64,14 @@ class SplitBasis:
         W (n): ½ for a coordinate made of a mirrored pair, 1 for a self-mirrored one [-].
     signs : numpy.ndarray
         The excitation modes' axle signs (2 × 4), eq 17 or eq 18 [-].
+    coordinates : tuple of str
+        Names (with units) of p, e.g. "bogie bounce, in phase (zb1+zb2)/2 [m]" (eqs 15–16).
     """
 
     expansion: np.ndarray
     row_weights: np.ndarray
     signs: np.ndarray
+    coordinates: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,9 +160,10 @@ class CoupledModel:
     def split_bases(self) -> tuple[SplitBasis, SplitBasis]:
         """The symmetric and antisymmetric coordinates (needs a symmetric vehicle)."""
         if self.mirror is None:
-            raise ValueError("the vehicle is not symmetric about the carbody centre")
+            raise ParameterError("the vehicle is not symmetric about the carbody centre; "
+                                 "expected the coupled route")
         n = len(self.coordinates)
-        cols: dict[int, list[tuple[np.ndarray, float]]] = {1: [], -1: []}
+        cols: dict[int, list[tuple[np.ndarray, float, str]]] = {1: [], -1: []}
         seen: set[int] = set()
         for a in range(n):
             if a in seen:
@@ -169,17 +174,21 @@ class CoupledModel:
             if b == a:
                 col = np.zeros(n)
                 col[a] = 1.0
-                cols[int(sign)].append((col, 1.0))
+                cols[int(sign)].append((col, 1.0, self.coordinates[a]))
                 continue
             for parity in (1, -1):
                 col = np.zeros(n)
                 col[a], col[b] = 1.0, parity * sign
-                cols[parity].append((col, 0.5))
+                cols[parity].append((col, 0.5, _pair_name(self.coordinates[a],
+                                                          self.coordinates[b],
+                                                          parity * sign)))
         out = []
         for parity, signs in ((1, SYMMETRIC_MODE_SIGNS), (-1, ANTISYMMETRIC_MODE_SIGNS)):
-            expansion = np.array([c for c, _ in cols[parity]]).T.reshape(n, -1)
-            weights = np.array([w for _, w in cols[parity]])
-            out.append(SplitBasis(expansion=expansion, row_weights=weights, signs=signs))
+            expansion = np.array([c for c, _, _ in cols[parity]]).T.reshape(n, -1)
+            weights = np.array([w for _, w, _ in cols[parity]])
+            names = tuple(name for _, _, name in cols[parity])
+            out.append(SplitBasis(expansion=expansion, row_weights=weights, signs=signs,
+                                  coordinates=names))
         return out[0], out[1]
 
     def excitation_partials(self, omega: np.ndarray, route: Route = "coupled"
@@ -249,6 +258,24 @@ class CoupledModel:
             a[2 * n + j, :n] = ks / cd * b
             a[2 * n + j, 2 * n + j] = -ks / cd
         return a, n
+
+
+_PAIR_NAMES = {
+    ("bogie 1 bounce zb1 [m]", 1.0): "bogie bounce, in phase (zb1+zb2)/2 [m]",
+    ("bogie 1 bounce zb1 [m]", -1.0): "bogie bounce, opposed (zb1−zb2)/2 [m]",
+    ("bogie 1 pitch θb1 [rad]", -1.0): "bogie pitch, opposed (θb1−θb2)/2 [rad]",
+    ("bogie 1 pitch θb1 [rad]", 1.0): "bogie pitch, in phase (θb1+θb2)/2 [rad]",
+}
+"""The paper's names of the bogie half-sums and half-differences (eqs 15–16)."""
+
+
+def _pair_name(first: str, second: str, sign: float) -> str:
+    """Name of (q_a + sign·q_b)/2 for a mirrored pair of coordinates."""
+    if (first, sign) in _PAIR_NAMES:
+        return _PAIR_NAMES[(first, sign)]
+    a, b = first.rsplit(" [", 1)[0], second.rsplit(" [", 1)[0]
+    unit = first.rsplit(" [", 1)[1]
+    return f"{a} and {b}, {'in phase' if sign > 0 else 'opposed'} [{unit}"
 
 
 def _mirror(vehicle: Vehicle, modes: tuple[CarbodyMode, ...]) -> np.ndarray | None:

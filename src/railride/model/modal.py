@@ -140,6 +140,20 @@ def _coupled_symmetry(coupled: CoupledModel, shape: np.ndarray) -> str:
     return "symmetric" if plus <= minus else "antisymmetric"
 
 
+def _split_energy(coupled: CoupledModel, symmetry: str, shapes: list[np.ndarray]
+                  ) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Kinetic energy per coordinate of a symmetric vehicle's half system (eqs 15–16).
+
+    With q = T p, the kinetic energy ½q̇ᵀMq̇ = ½ṗᵀ(TᵀMT)ṗ is diagonal in p (mirrored
+    masses are equal), so each half-sum/difference gets its share; p = W Tᵀ q.
+    """
+    basis = coupled.split_bases()[0 if symmetry == "symmetric" else 1]
+    t = basis.expansion
+    weights = np.diag(t.T @ coupled.mass @ t)
+    energy = sum(weights * np.abs(basis.row_weights * (t.T @ v)) ** 2 for v in shapes)
+    return np.asarray(energy), basis.coordinates
+
+
 def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
     a, n = coupled.free_state_matrix()
     eigval, eigvec = np.linalg.eig(a)
@@ -147,11 +161,15 @@ def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
     modes: list[Mode] = []
 
     def mode(shape: np.ndarray, energy: np.ndarray, freq: float, damped: float, zeta: float,
-             overdamped: bool) -> Mode:
+             overdamped: bool, vectors: list[np.ndarray]) -> Mode:
+        symmetry = _coupled_symmetry(coupled, shape)
+        names = coupled.coordinates
+        if symmetry != "none":  # shares and names of the half system, as the paper's
+            energy, names = _split_energy(coupled, symmetry, vectors)
         share = energy / energy.sum()
-        return Mode(symmetry=_coupled_symmetry(coupled, shape), frequency_hz=freq,
+        return Mode(symmetry=symmetry, frequency_hz=freq,
                     damped_frequency_hz=damped, damping_ratio=zeta,
-                    dominant_coordinate=coupled.coordinates[int(np.argmax(share))],
+                    dominant_coordinate=names[int(np.argmax(share))],
                     energy_share=tuple(float(x) for x in share), overdamped=overdamped)
 
     real = [i for i in range(a.shape[0]) if abs(eigval[i].imag) <= 1e-9 * abs(eigval[i])]
@@ -162,7 +180,7 @@ def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
         shape = eigvec[:n, i] / eigvec[np.argmax(np.abs(eigvec[:n, i])), i]
         modes.append(mode(shape.real, weights * np.abs(eigvec[:n, i]) ** 2,
                           float(abs(lam) / (2 * np.pi)), float(lam.imag / (2 * np.pi)),
-                          float(-lam.real / abs(lam)), False))
+                          float(-lam.real / abs(lam)), False, [eigvec[:n, i]]))
     # Real roots: overdamped pairs as for the ± systems. A series damper adds one real root
     # (its relaxation), so with series dampers, or too many roots to pair, each real root
     # is reported on its own, |λ|/(2π) with ζ = 1.
@@ -175,11 +193,13 @@ def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
             wn = np.sqrt(la * lb)
             energy = weights * (np.abs(eigvec[:n, a_idx]) ** 2 + np.abs(eigvec[:n, b_idx]) ** 2)
             modes.append(mode(eigvec[:n, a_idx].real, energy, float(wn / (2 * np.pi)), 0.0,
-                              float(-(la + lb) / (2 * wn)), True))
+                              float(-(la + lb) / (2 * wn)), True,
+                              [eigvec[:n, a_idx], eigvec[:n, b_idx]]))
     else:
         for i in moving:
             modes.append(mode(eigvec[:n, i].real, weights * np.abs(eigvec[:n, i]) ** 2,
-                              float(abs(eigval[i]) / (2 * np.pi)), 0.0, 1.0, True))
+                              float(abs(eigval[i]) / (2 * np.pi)), 0.0, 1.0, True,
+                              [eigvec[:n, i]]))
     return sorted(modes, key=lambda m: m.frequency_hz)
 
 
