@@ -159,3 +159,17 @@ def test_direct_construction_is_validated_too():
         dataclasses.replace(preset(), primary_damper_series_stiffness=-1.0)
     with pytest.raises(ValueError, match="bending_modes = 0"):
         dataclasses.replace(preset(), bending_modes=0)
+
+
+def test_replace_reaches_the_new_components():
+    item = {"name": "tank", "mass": 800.0, "position": 5.0, "stiffness": 1e6, "damping": 5e3}
+    v = Vehicle.from_mapping(data_with(equipment=[item]))
+    w = v.replace(equipment__tank__stiffness=2e6, secondary__vertical_damper_series_stiffness=3e6,
+                  carbody__bending_modes=4, primary__vertical_stiffness=1.1e6)
+    assert w.equipment[0].stiffness == 2e6 and w.equipment[0].mass == 800.0
+    assert w.secondary_damper_series_stiffness == 3e6 and w.bending_modes == 4
+    assert w.primary.vertical_stiffness == 1.1e6
+    with pytest.raises(ValueError, match="unknown equipment parameter"):
+        v.replace(equipment__pump__mass=1.0)
+    with pytest.raises(ValueError, match=r"equipment\[0\].position = 40.0 m"):
+        v.replace(equipment__tank__position=40.0)

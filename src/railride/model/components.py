@@ -32,6 +32,7 @@ __all__ = [
     "Equipment",
     "TabulatedMode",
     "check_coverage",
+    "component_changes",
     "split_components",
 ]
 
@@ -304,3 +305,41 @@ def check_coverage(length: float, pivots: tuple[float, float],
                 raise ParameterError(
                     f"carbody.mode[{i}].x = [{lo!r} … {hi!r}] m: expected stations covering "
                     f"{what} at x = {point:.6g} m")
+
+
+def component_changes(equipment: Sequence[Equipment], changes: Mapping[str, Any]
+                      ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Separate the changes of :meth:`Vehicle.replace` that address the new components.
+
+    Names: ``carbody__bending_modes``, ``secondary__vertical_damper_series_stiffness``,
+    ``primary__vertical_damper_series_stiffness`` and ``equipment__<name>__<key>`` with
+    ``<key>`` one of mass, position, stiffness, damping (SI values).
+
+    Returns
+    -------
+    rest : dict
+        The other changes, for the schema's sections.
+    fields : dict
+        Keyword arguments for :func:`dataclasses.replace` of the vehicle.
+    """
+    rest: dict[str, Any] = {}
+    fields: dict[str, Any] = {}
+    items = {e.name: e for e in equipment}
+    for name, value in changes.items():
+        if name == "carbody__bending_modes":
+            fields["bending_modes"] = value
+        elif name in ("secondary__" + SERIES_KEY, "primary__" + SERIES_KEY):
+            fields[f"{name.split('__')[0]}_damper_series_stiffness"] = value
+        elif name.startswith("equipment__"):
+            _, item, key = (name.split("__") + ["", ""])[:3]
+            if item not in items or key not in EQUIPMENT_KEYS[1:]:
+                raise ParameterError(
+                    f"{name!r}: unknown equipment parameter; expected equipment__<name>__<key> "
+                    f"with <name> in {sorted(items)} and <key> in {list(EQUIPMENT_KEYS[1:])}")
+            old = items[item]
+            items[item] = Equipment(**{**{k: getattr(old, k) for k in EQUIPMENT_KEYS},
+                                       key: value})
+            fields["equipment"] = tuple(items[e.name] for e in equipment)
+        else:
+            rest[name] = value
+    return rest, fields

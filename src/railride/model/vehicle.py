@@ -34,7 +34,13 @@ from typing import Any, Literal
 
 from railride.errors import ParameterError, VehicleFileError, describe
 from railride.model import beam
-from railride.model.components import Equipment, TabulatedMode, check_coverage, split_components
+from railride.model.components import (
+    Equipment,
+    TabulatedMode,
+    check_coverage,
+    component_changes,
+    split_components,
+)
 from railride.units import to_si
 
 Rule = Literal["positive", "non-negative", "any"]
@@ -292,7 +298,10 @@ class Vehicle:
 
     @property
     def is_paper_vehicle(self) -> bool:
-        """True for the paper's model: beam modes, no equipment, ideal dampers."""
+        """True if the paper's decoupled ± systems (eqs 21–22) describe the vehicle.
+
+        That is: beam modes (any number of them), no equipment, ideal dampers.
+        """
         return (not self.carbody_modes and not self.equipment
                 and math.isinf(self.secondary_damper_series_stiffness)
                 and math.isinf(self.primary_damper_series_stiffness))
@@ -303,8 +312,13 @@ class Vehicle:
         Example: ``vehicle.replace(secondary__vertical_stiffness=4e5)``. The special keys
         ``carbody__first_bending_frequency`` [Hz] and
         ``carbody__first_bending_damping_ratio`` [-] set EI or µI. Validated like any
-        construction; unknown names raise :class:`ParameterError`.
+        construction; unknown names raise :class:`ParameterError`. The components of
+        :mod:`railride.model.components` are named as in
+        :func:`~railride.model.components.component_changes`.
         """
+        changes, components = component_changes(self.equipment, changes)
+        if components:
+            return dataclasses.replace(self, **components).replace(**changes)
         sections: dict[str, dict[str, float]] = {}
         for name, value in changes.items():
             section, _, key = name.partition("__")
