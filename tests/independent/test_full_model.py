@@ -11,6 +11,8 @@ paper: the physical response must not depend on the normalisation. Its eigenvalu
 found here independently too.
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -22,7 +24,7 @@ from vehicles import variants
 
 
 def blevins_mode(k, length):
-    """k-th free-free bending mode (k = 1, 2): value, slope, modal mass per ρ, βL."""
+    """k-th free-free bending mode (k = 1, 2, …): value, slope, modal mass per ρ, βL."""
     bl = brentq(lambda z: np.cos(z) * np.cosh(z) - 1, (k + 0.5) * np.pi - 0.3,
                 (k + 0.5) * np.pi + 0.3)
     sigma = (np.cosh(bl) - np.cos(bl)) / (np.sinh(bl) - np.sin(bl))
@@ -40,14 +42,18 @@ def blevins_mode(k, length):
     return phi, dphi, integral, bl
 
 
-def full_model_matrices(vehicle):
-    """M, C, K (8×8) and the input matrices Ke, Ce (8×4), assembled element by element."""
+def full_model_matrices(vehicle, count=2):
+    """M, C, K and the input matrices Ke, Ce (n×4), assembled element by element.
+
+    ``count`` bending modes (k = 1 … count, paper n = k + 1); q = [zc, θc, T…, zb1, θb1,
+    zb2, θb2], n = 6 + count (8 for the paper's two modes).
+    """
     body, bog, sec, pri = vehicle.carbody, vehicle.bogie, vehicle.secondary, vehicle.primary
     L, ac, ab = body.length, body.bogie_semi_spacing, bog.semi_wheelbase
     hc, hb = sec.link_height_carbody, sec.link_height_bogie
     rho = body.mass / L
-    modes = [blevins_mode(k, L) for k in (1, 2)]
-    n = 8
+    modes = [blevins_mode(k, L) for k in range(1, count + 1)]
+    n = 6 + count
     K = np.zeros((n, n))
     C = np.zeros((n, n))
     Ke = np.zeros((n, 4))
@@ -72,17 +78,17 @@ def full_model_matrices(vehicle):
 
     bogie_x = [L / 2 + ac, L / 2 - ac]
     for i, xb in enumerate(bogie_x):
-        zb, tb = 4 + 2 * i, 5 + 2 * i
+        zb, tb = 2 + count + 2 * i, 3 + count + 2 * i
         # two vertical secondary springs: elongation w(l_i) - z_bi
         b = np.zeros(n)
         b[0], b[1] = 1.0, xb - L / 2
-        b[2], b[3] = modes[0][0](xb), modes[1][0](xb)
+        b[2:2 + count] = [phi(xb) for phi, _, _, _ in modes]
         b[zb] = -1.0
         element(b, 2 * sec.vertical_stiffness, 2 * sec.vertical_damping)
         # two longitudinal links: hc * slope of the carbody + hb * bogie pitch
         b = np.zeros(n)
         b[1] = hc
-        b[2], b[3] = hc * modes[0][1](xb), hc * modes[1][1](xb)
+        b[2:2 + count] = [hc * dphi(xb) for _, dphi, _, _ in modes]
         b[tb] = hb
         element(b, 2 * sec.longitudinal_stiffness, 2 * sec.longitudinal_damping)
         # two primary springs per axle: z_bi ± ab θ_bi − η_j
@@ -95,8 +101,8 @@ def full_model_matrices(vehicle):
     return M, C, K, Ke, Ce, modes
 
 
-def full_model_response(vehicle, frequency_hz, speed_m_s, x_points):
-    M, C, K, Ke, Ce, modes = full_model_matrices(vehicle)
+def full_model_response(vehicle, frequency_hz, speed_m_s, x_points, count=2):
+    M, C, K, Ke, Ce, modes = full_model_matrices(vehicle, count)
     L = vehicle.carbody.length
     ac, ab = vehicle.carbody.bogie_semi_spacing, vehicle.bogie.semi_wheelbase
     d = np.array([ac + ab, ac - ab, -ac + ab, -ac - ab])
@@ -106,7 +112,7 @@ def full_model_response(vehicle, frequency_hz, speed_m_s, x_points):
         eta = np.exp(1j * w * d / speed_m_s)
         # element force −k·b·(b·q − e·η): the input enters as −(Ke + iωCe)·η with e = −1
         q = np.linalg.solve(-(w**2) * M + 1j * w * C + K, -(Ke + 1j * w * Ce) @ eta)
-        row = [q[0] + (x - L / 2) * q[1] + modes[0][0](x) * q[2] + modes[1][0](x) * q[3]
+        row = [q[0] + (x - L / 2) * q[1] + sum(m[0](x) * q[2 + j] for j, m in enumerate(modes))
                for x in x_points]
         out.append(row)
     return np.array(out).T
@@ -133,3 +139,20 @@ def test_decoupled_path_matches_full_assembly(name, speed_kmh):
     assert_allclose(resp.centre, reference[3], rtol=1e-10, atol=0)
     assert_allclose(resp.bogie1, reference[5], rtol=1e-10, atol=0)
     assert_allclose(resp.bogie2, reference[2], rtol=1e-10, atol=0)
+
+
+@pytest.mark.parametrize("name", list(variants()))
+@pytest.mark.parametrize(("count", "rtol"), [(3, 1e-10), (4, 1e-9)])
+def test_more_bending_modes_match_the_full_assembly(name, count, rtol):
+    # bending_modes = count through the ± systems, against the same second formulation with
+    # `count` Blevins modes. The textbook form cosh βx − σ sinh βx loses e^{βL}/2 of
+    # precision (βL = 11.0 and 14.1 for the third and fourth modes: 3e4 and 7e5 × 1e-16),
+    # hence 1e-10 with three modes and 1e-9 with four (measured 6e-12 and 3e-11).
+    vehicle = dataclasses.replace(variants()[name], bending_modes=count)
+    v = 160.0 / 3.6
+    L = vehicle.carbody.length
+    xs = [0.0, 3.1, L / 2 - vehicle.carbody.bogie_semi_spacing, L / 2, 17.0,
+          L / 2 + vehicle.carbody.bogie_semi_spacing, L]
+    reference = full_model_response(vehicle, FREQ, v, xs, count)
+    ours = partial_response(vehicle, FREQ).carbody(v).at(np.array(xs))
+    assert_allclose(ours, reference, rtol=rtol, atol=0)
