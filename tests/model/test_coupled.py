@@ -9,8 +9,9 @@ from numpy.testing import assert_allclose
 
 from railride.errors import ParameterError
 from railride.frequency.response import partial_response
+from railride.model import beam
 from railride.model.assembly import assemble_model, derived_parameters
-from railride.model.components import Equipment
+from railride.model.components import Equipment, TabulatedMode
 from railride.model.modal import modal_analysis
 from vehicles import variants
 
@@ -150,3 +151,15 @@ def test_derived_parameters_list_every_mode(coach):
     for n, mm in zip((2, 3, 4, 5), model.modal_mass, strict=True):
         assert rows[f"modal_mass_{n}"] == mm
     assert rows["bending_frequency_5"] > rows["bending_frequency_4"] > 10.0
+
+
+def test_abscissae_outside_the_imported_stations_are_refused(coach):
+    L = coach.carbody.length
+    x = np.linspace(1.0, L - 1.0, 30)
+    mode = TabulatedMode(9.8, 0.02, 1.0, tuple(x), tuple(beam.mode_shape(2, x, L)))
+    vehicle = dataclasses.replace(coach, carbody_modes=(mode,))
+    resp = partial_response(vehicle, F[:5]).carbody(30.0)
+    assert np.isfinite(resp.at(np.array([1.0, L / 2, L - 1.0]))).all()
+    with pytest.raises(ParameterError, match=r"x = 0.5 m: expected an abscissa within the "
+                                             r"stations of the imported mode T2, \[1.0, 25.4"):
+        resp.at(0.5)

@@ -184,29 +184,35 @@ def _floats(field: str, value: object, unit: str) -> tuple[float, ...]:
     return tuple(out)
 
 
+def _build(cls: type, field: str, values: dict[str, Any]) -> Any:
+    """Construct ``cls`` with messages naming ``field`` (e.g. ``carbody.mode[2]``)."""
+    try:
+        return cls(**values)
+    except ParameterError as exc:
+        prefix = "carbody.mode" if cls is TabulatedMode else "equipment"
+        raise ParameterError(str(exc).replace(prefix, field, 1)) from None
+
+
 def _mode(field: str, value: object) -> TabulatedMode:
     table = _table(field, value)
     _only(field, table, MODE_KEYS)
-    mode = TabulatedMode.__new__(TabulatedMode)
-    for key, unit in (("frequency", "Hz"), ("damping_ratio", "dimensionless"),
-                      ("modal_mass", "kg")):
-        object.__setattr__(mode, key, to_si(f"{field}.{key}", table[key], unit))
-    object.__setattr__(mode, "x", _floats(f"{field}.x", table["x"], "m"))
-    object.__setattr__(mode, "shape", _floats(f"{field}.shape", table["shape"], "-"))
-    mode.validate(field)
-    return mode
+    values: dict[str, Any] = {
+        key: to_si(f"{field}.{key}", table[key], unit)
+        for key, unit in (("frequency", "Hz"), ("damping_ratio", "dimensionless"),
+                          ("modal_mass", "kg"))}
+    values["x"] = _floats(f"{field}.x", table["x"], "m")
+    values["shape"] = _floats(f"{field}.shape", table["shape"], "-")
+    return _build(TabulatedMode, field, values)
 
 
 def _equipment(field: str, value: object) -> Equipment:
     table = _table(field, value)
     _only(field, table, EQUIPMENT_KEYS)
-    item = Equipment.__new__(Equipment)
-    object.__setattr__(item, "name", table["name"])
+    values: dict[str, Any] = {"name": table["name"]}
     for key, unit in (("mass", "kg"), ("position", "m"), ("stiffness", "N/m"),
                       ("damping", "N*s/m")):
-        object.__setattr__(item, key, to_si(f"{field}.{key}", table[key], unit))
-    item.validate(field)
-    return item
+        values[key] = to_si(f"{field}.{key}", table[key], unit)
+    return _build(Equipment, field, values)
 
 
 def split_components(data: Any) -> tuple[Any, dict[str, Any]]:
