@@ -1,28 +1,24 @@
-"""Response functions of the carbody to the track irregularity (eqs 36–61 of [1]).
+"""Response functions of the carbody to the track irregularity (eqs 36-61 of [1]).
 
 Two stages, so that a speed sweep costs no new solve:
 
-1. :func:`partial_response` solves the vehicle once per frequency grid. For the paper's
-   kind of vehicle (beam modes, no equipment, ideal dampers) these are the ± systems,
-   Hp± = [−ω²M± + iωC± + K±]⁻¹ [iωP + R] (eqs 40–41); otherwise the general model of
-   :mod:`railride.model.coupled`, split into its symmetric and antisymmetric halves when the
-   vehicle is symmetric, else whole. The result does not depend on speed.
-2. :meth:`PartialResponse.carbody` multiplies by the geometric filtering of eqs 32–33
-   (with the factor 1/4 of eqs 30–31, see :mod:`railride.frequency.geometric_filter`) for
-   any number of speeds, giving the carbody coordinates (H1±, H2± of eqs 42–45 for the
-   paper's vehicle) and the response at any abscissa (eq 46), at the carbody centre
-   (eq 47) and above the bogies (eq 51).
+1. :func:`partial_response` solves the two 4×4 systems once per frequency grid,
+   Hp± = [−ω²M± + iωC± + K±]⁻¹ [iωP + R] (eqs 40-41). It does not depend on speed.
+2. :meth:`PartialResponse.carbody` multiplies by the geometric filtering of eqs 32-33
+   (with the factor 1/4 of eqs 30-31, :mod:`railride.frequency.geometric_filter`) for any
+   number of speeds, giving H1±, H2± (eqs 42-45) and the response at any abscissa
+   (eq 46), at the carbody centre (eq 47) and above the bogies (eq 51).
 
 All response functions are complex carbody displacements per unit irregularity amplitude
-η0 (e^{iωt} convention), phase relative to the irregularity under the carbody centre.
-The pitch term of eq 46 is taken as (x − L/2)·H1⁻, consistent with eq 8, eq 51 and the
-matrices K⁻, C⁻ (the paper prints (L/2 − x); DESIGN.md, slip 2).
+η0 (e^{iωt} convention), phase relative to the irregularity under the carbody centre. The
+pitch term of eq 46 is (x − L/2)·H1⁻ (docs/slips.md, slip 2). Equations: docs/theory.md
+("Response functions").
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -1,28 +1,19 @@
-"""The assembled vehicle model: the paper's ± systems and the general coupled model.
+"""The equations of motion, decoupled into symmetric and antisymmetric 4-DOF systems.
 
-Implements eqs 19–22 of Dumitriu [1], with any number of beam modes:
-
-    M± p̈± + C± ṗ± + K± p± = P η̇± + R η±
-
-with the symmetric coordinates p⁺ = [zc, T2, (zb1 + zb2)/2, (θb1 − θb2)/2] (eq 15) and the
-antisymmetric ones p⁻ = [θc, T3, (zb1 − zb2)/2, (θb1 + θb2)/2] (eq 16), excited by
-η⁺ = [η1⁺, η2⁺] (eq 17) and η⁻ = [η1⁻, η2⁻] (eq 18). Rows 3 and 4 are half the sum (or
-difference) of the two bogies' equations, which is why the matrices are not symmetric.
-With more bending modes, p⁺ takes T2, T4, … and p⁻ takes T3, T5, … (each coupled to the
-others of its symmetry through the suspension, as T2 is to zc in eq 21).
-
-Every vehicle also gets the general model of :mod:`railride.model.coupled` (imported
-modes, equipment and series dampers need it); :attr:`VehicleModel.route` says which one
-the response functions use.
-
-Conventions (DESIGN.md): x from the rear end, bogie 1 (leading) at l1 = L/2 + ac, bogie 2 at
-l2 = L/2 − ac; pitch positive nose-up; w(x) = zc + (x − L/2)θc + Σₙ Xₙ Tₙ.
+Implements eqs 19-22 of [1], M± p̈± + C± ṗ± + K± p± = P η̇± + R η±, with the symmetric
+coordinates p⁺ = [zc, T2, (zb1 + zb2)/2, (θb1 − θb2)/2] (eq 15) and the antisymmetric ones
+p⁻ = [θc, T3, (zb1 − zb2)/2, (θb1 + θb2)/2] (eq 16), excited by η⁺ (eq 17) and η⁻
+(eq 18). Rows 3 and 4 are half the sum (or difference) of the two bogies' equations, which
+is why the matrices are not symmetric. Conventions (x from the rear end, bogie 1 leading at
+L/2 + ac, pitch nose-up, w(x) = zc + (x − L/2)θc + X2 T2 + X3 T3) and the equations:
+docs/theory.md ("Conventions", "Equations of motion"); the pitch sign: docs/slips.md,
+slip 2.
 
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

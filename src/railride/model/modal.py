@@ -1,13 +1,11 @@
-"""Modal analysis of the vehicle (the ± systems of eqs 21–22 of [1], or the general model).
+"""Modal analysis of the two 4-DOF systems (eqs 21-22 of [1]) from their state space.
 
-For each system, the state x = [p, ṗ] obeys ẋ = A x with
-A = [[0, I], [−M⁻¹K, −M⁻¹C]]. Each complex eigenvalue pair λ = −ζωₙ ± iωₙ√(1−ζ²) gives a
-natural frequency fₙ = |λ|/(2π) and a damping ratio ζ = −Re λ/|λ|; a real eigenvalue is an
-overdamped (non-oscillating) mode, reported with ζ ≥ 1 as ``overdamped``.
-
-The dominant coordinate of a mode is the one holding the largest share of its kinetic
-energy, Σ wᵢ Mᵢᵢ|φᵢ|² (the weights wᵢ = 1, 1, 2, 2 restore the two bogies halved in rows
-3–4 of eqs 21–22).
+For each system the eigenvalues of A = [[0, I], [−M⁻¹K, −M⁻¹C]] give the natural
+frequencies fₙ = |λ|/(2π) [Hz] and damping ratios ζ = −Re λ/|λ| [-]; a real eigenvalue is
+an overdamped mode (ζ ≥ 1, reported as ``overdamped``). The dominant coordinate of a mode
+is the one holding the largest share of its kinetic energy, with weights 1, 1, 2, 2 that
+restore the two bogies halved in rows 3-4 of eqs 21-22 (docs/theory.md, "Equations of
+motion").
 
 A vehicle outside the paper's model (imported modes, equipment, series dampers) is analysed
 from the state space of the general model in physical coordinates
@@ -19,8 +17,8 @@ vehicle, by its symmetry (the sign of the mirror image of its shape).
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
-   vertical irregularities. Part I: theoretical elements", J. Eng. Sci. Technol. Review
-   8(4) (2015) 24-31.
+   vertical irregularities. Part I: theoretical elements," J. Eng. Sci. Technol. Rev.,
+   vol. 8, no. 4, pp. 24-31, 2015.
 """
 
 from __future__ import annotations

@@ -273,6 +273,7 @@ class Vehicle:
     primary_damper_series_stiffness: float = math.inf
 
     def __post_init__(self) -> None:
+        self._check_components()
         if not isinstance(self.name, str) or not self.name.strip():
             raise ParameterError(f"name = {describe(self.name)}: expected a non-empty string")
         if self.bogie.semi_wheelbase >= self.carbody.bogie_semi_spacing:
@@ -280,31 +281,6 @@ class Vehicle:
                 f"bogie.semi_wheelbase = {self.bogie.semi_wheelbase!r}: expected less than "
                 f"carbody.bogie_semi_spacing ({self.carbody.bogie_semi_spacing!r} m)"
             )
-        self._check_components()
-
-    def _check_components(self) -> None:
-        count = self.bending_modes
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise ParameterError(f"bending_modes = {describe(count)}: expected an integer "
-                                 ">= 1 (2 = the paper's model)")
-        for section in ("secondary", "primary"):
-            ks = getattr(self, f"{section}_damper_series_stiffness")
-            if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
-                raise ParameterError(f"{section}.vertical_damper_series_stiffness = "
-                                     f"{describe(ks)}: expected a positive value [N/m]")
-        length, ac = self.carbody.length, self.carbody.bogie_semi_spacing
-        check_coverage(length, (length / 2 + ac, length / 2 - ac), self.carbody_modes,
-                       self.equipment)
-
-    @property
-    def is_paper_vehicle(self) -> bool:
-        """True if the paper's decoupled ± systems (eqs 21–22) describe the vehicle.
-
-        That is: beam modes (any number of them), no equipment, ideal dampers.
-        """
-        return (not self.carbody_modes and not self.equipment
-                and math.isinf(self.secondary_damper_series_stiffness)
-                and math.isinf(self.primary_damper_series_stiffness))
 
     def replace(self, **changes: float) -> Vehicle:
         """Return a copy with parameters changed, named ``section__key``.
@@ -351,6 +327,30 @@ class Vehicle:
             else:
                 new = dataclasses.replace(new, **{section: dataclasses.replace(old, **values)})
         return new
+
+    def _check_components(self) -> None:
+        count = self.bending_modes
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise ParameterError(f"bending_modes = {describe(count)}: expected an integer "
+                                 ">= 1 (2 = the paper's model)")
+        for section in ("secondary", "primary"):
+            ks = getattr(self, f"{section}_damper_series_stiffness")
+            if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
+                raise ParameterError(f"{section}.vertical_damper_series_stiffness = "
+                                     f"{describe(ks)}: expected a positive value [N/m]")
+        length, ac = self.carbody.length, self.carbody.bogie_semi_spacing
+        check_coverage(length, (length / 2 + ac, length / 2 - ac), self.carbody_modes,
+                       self.equipment)
+
+    @property
+    def is_paper_vehicle(self) -> bool:
+        """True if the paper's decoupled ± systems (eqs 21–22) describe the vehicle.
+
+        That is: beam modes (any number of them), no equipment, ideal dampers.
+        """
+        return (not self.carbody_modes and not self.equipment
+                and math.isinf(self.secondary_damper_series_stiffness)
+                and math.isinf(self.primary_damper_series_stiffness))
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any], source: str = "vehicle") -> Vehicle:
