@@ -35,11 +35,8 @@ from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 
 __all__ = [
-    "CarbodyResponse",
-    "PartialResponse",
-    "ReferencePartials",
+    "ReferencePartials", "PartialResponse", "CarbodyResponse", "partial_response",
     "carbody_response",
-    "partial_response",
 ]
 
 

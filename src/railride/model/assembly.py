@@ -30,14 +30,8 @@ from railride.model.coupled import CoupledModel, build_coupled
 from railride.model.vehicle import Vehicle
 
 __all__ = [
-    "ANTISYMMETRIC_COORDINATES",
-    "SYMMETRIC_COORDINATES",
-    "DerivedParameter",
-    "Subsystem",
-    "Symmetry",
-    "VehicleModel",
-    "assemble_model",
-    "derived_parameters",
+    "Symmetry", "SYMMETRIC_COORDINATES", "ANTISYMMETRIC_COORDINATES", "Subsystem",
+    "VehicleModel", "assemble_model", "DerivedParameter", "derived_parameters",
 ]
 
 Symmetry = Literal["symmetric", "antisymmetric"]

@@ -26,16 +26,9 @@ from scipy.optimize import brentq
 from railride.errors import ParameterError
 
 __all__ = [
-    "BENDING_MODES",
+    "BENDING_MODES", "eigenvalue", "mode_shape", "modal_mass", "modal_stiffness",
+    "modal_damping", "natural_frequency", "bending_stiffness_from_frequency",
     "bending_damping_from_ratio",
-    "bending_stiffness_from_frequency",
-    "eigenvalue",
-    "mode_indices",
-    "modal_damping",
-    "modal_mass",
-    "modal_stiffness",
-    "mode_shape",
-    "natural_frequency",
 ]
 
 BENDING_MODES = (2, 3)
@@ -54,6 +47,9 @@ def mode_indices(count: int) -> tuple[int, ...]:
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
         raise ParameterError(f"bending_modes = {count!r}: expected an integer >= 1")
     return tuple(range(2, int(count) + 2))
+
+
+__all__ += ["mode_indices"]
 
 
 def _check_mode(n: int) -> int:

@@ -7,13 +7,6 @@ is the one holding the largest share of its kinetic energy, with weights 1, 1, 2
 restore the two bogies halved in rows 3-4 of eqs 21-22 (docs/theory.md, "Equations of
 motion").
 
-A vehicle outside the paper's model (imported modes, equipment, series dampers) is analysed
-from the state space of the general model in physical coordinates
-(:meth:`railride.model.coupled.CoupledModel.free_state_matrix`), with one internal state
-per series damper; each mode is labelled by its dominant coordinate (rigid bounce or pitch,
-bending/imported mode n, bogie bounce or pitch, equipment name) and, for a symmetric
-vehicle, by its symmetry (the sign of the mirror image of its shape).
-
 References
 ----------
 .. [1] M. Dumitriu, "Dynamic response of a two-bogie railway vehicle to the track
@@ -31,10 +24,9 @@ from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.coupled import CoupledModel
 from railride.model.vehicle import Vehicle
 
-__all__ = ["Mode", "modal_analysis"]
-
-MAX_PAIRED_REAL_ROOTS = 8
-"""Real roots paired into overdamped modes up to this number; beyond, each is reported."""
+__all__ = [
+    "Mode", "modal_analysis",
+]
 
 
 @dataclass(frozen=True)
@@ -130,6 +122,10 @@ def _modes_of(system: Subsystem) -> list[Mode]:
     return sorted(modes, key=lambda m: m.frequency_hz)
 
 
+MAX_PAIRED_REAL_ROOTS = 8
+"""Real roots paired into overdamped modes up to this number; beyond, each is reported."""
+
+
 def _coupled_symmetry(coupled: CoupledModel, shape: np.ndarray) -> str:
     if coupled.mirror is None:
         return "none"
@@ -203,6 +199,13 @@ def _modes_of_coupled(coupled: CoupledModel) -> list[Mode]:
 
 def modal_analysis(vehicle: Vehicle | VehicleModel) -> list[Mode]:
     """Natural frequency, damping ratio and dominant coordinate of every mode.
+
+    A vehicle outside the paper's model (imported modes, equipment, series dampers) is analysed
+    from the state space of the general model in physical coordinates
+    (:meth:`railride.model.coupled.CoupledModel.free_state_matrix`), with one internal state
+    per series damper; each mode is labelled by its dominant coordinate (rigid bounce or pitch,
+    bending/imported mode n, bogie bounce or pitch, equipment name) and, for a symmetric
+    vehicle, by its symmetry (the sign of the mirror image of its shape).
 
     Parameters
     ----------
