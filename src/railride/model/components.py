@@ -31,6 +31,7 @@ __all__ = [
     "MIN_STATIONS",
     "Equipment",
     "TabulatedMode",
+    "check_components",
     "check_coverage",
     "component_changes",
     "split_components",
@@ -272,6 +273,28 @@ def split_components(data: Any) -> tuple[Any, dict[str, Any]]:
         fields["equipment"] = tuple(_equipment(f"equipment[{i}]", e)
                                     for i, e in enumerate(items))
     return base, fields
+
+
+def check_components(vehicle: Any) -> None:
+    """Check a vehicle's component fields (the vehicle's own checks come from its schema).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        With ``bending_modes``, the series stiffnesses, ``carbody_modes`` and ``equipment``.
+    """
+    count = vehicle.bending_modes
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise ParameterError(f"bending_modes = {describe(count)}: expected an integer >= 1 "
+                             "(2 = the paper's model)")
+    for section in ("secondary", "primary"):
+        ks = getattr(vehicle, f"{section}_damper_series_stiffness")
+        if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
+            raise ParameterError(f"{section}.{SERIES_KEY} = {describe(ks)}: expected a "
+                                 "positive value [N/m]")
+    length, ac = vehicle.carbody.length, vehicle.carbody.bogie_semi_spacing
+    check_coverage(length, (length / 2 + ac, length / 2 - ac), vehicle.carbody_modes,
+                   vehicle.equipment)
 
 
 def check_coverage(length: float, pivots: tuple[float, float],

@@ -37,7 +37,7 @@ from railride.model import beam
 from railride.model.components import (
     Equipment,
     TabulatedMode,
-    check_coverage,
+    check_components,
     component_changes,
     split_components,
 )
@@ -329,18 +329,7 @@ class Vehicle:
         return new
 
     def _check_components(self) -> None:
-        count = self.bending_modes
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise ParameterError(f"bending_modes = {describe(count)}: expected an integer "
-                                 ">= 1 (2 = the paper's model)")
-        for section in ("secondary", "primary"):
-            ks = getattr(self, f"{section}_damper_series_stiffness")
-            if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
-                raise ParameterError(f"{section}.vertical_damper_series_stiffness = "
-                                     f"{describe(ks)}: expected a positive value [N/m]")
-        length, ac = self.carbody.length, self.carbody.bogie_semi_spacing
-        check_coverage(length, (length / 2 + ac, length / 2 - ac), self.carbody_modes,
-                       self.equipment)
+        check_components(self)
 
     @property
     def is_paper_vehicle(self) -> bool:
