@@ -20,6 +20,7 @@ from scipy.linalg import eigh
 
 from railride.frequency.response import partial_response
 from railride.model import beam
+from railride.model.carbody import beam_mode_indices
 from railride.model.components import TabulatedMode
 from railride.model.vehicle import preset
 
@@ -32,7 +33,7 @@ def sampled_beam(vehicle, count, stations):
     body = vehicle.carbody
     x = np.linspace(0.0, body.length, stations)
     modes = []
-    for n in beam.mode_indices(count):
+    for n in beam_mode_indices(count):
         mm = beam.modal_mass(n, body.mass, body.length)
         km = beam.modal_stiffness(n, body.bending_stiffness, body.length)
         cm = beam.modal_damping(n, body.bending_stiffness, body.bending_damping, body.length)
@@ -58,7 +59,7 @@ def test_sampled_beam_modes_reproduce_bending_modes(count, stations):
     # shapes. The response error is measured at 0.2x-0.002x of it.
     x = np.linspace(0.0, L, stations)
     spline_error = 0.0
-    for n in beam.mode_indices(count):
+    for n in beam_mode_indices(count):
         spline = CubicSpline(x, beam.mode_shape(n, x, L))
         for d in (0, 1):
             exact = beam.mode_shape(n, xs[1:4], L, d)

@@ -84,8 +84,9 @@ def test_asymmetric_vehicle_takes_the_coupled_route(coach):
     assert model.route == "coupled" and model.coupled.mirror is None
     with pytest.raises(ParameterError, match="not symmetric"):
         partial_response(model, F, route="split")
+    assert model.symmetric is None and model.antisymmetric is None
     with pytest.raises(ParameterError, match="± systems of eqs 21–22 exist only"):
-        model.symmetric  # noqa: B018
+        model.decoupled()
     # an offset mass couples bounce and pitch: η⁻ now moves the carbody centre
     pr = partial_response(model, F)
     assert np.abs(pr.anti[:, 0, :]).max() > 1e-4

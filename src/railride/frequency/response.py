@@ -328,8 +328,9 @@ def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike,
     omega = 2 * np.pi * f
     chosen = model.route if route == "auto" else route
     if chosen == "decoupled":
-        sym, anti = _expand(model, _solve_subsystem(model.symmetric, omega),
-                            _solve_subsystem(model.antisymmetric, omega))
+        symmetric, antisymmetric = model.decoupled()
+        sym, anti = _expand(model, _solve_subsystem(symmetric, omega),
+                            _solve_subsystem(antisymmetric, omega))
     elif chosen in ("split", "coupled"):
         if chosen == "split" and model.coupled.mirror is None:
             raise ParameterError(f"route = 'split': vehicle {model.vehicle.name!r} is not "

@@ -115,16 +115,17 @@ class VehicleModel:
         The carbody's flexible modes T₂, T₃, … (beam modes of eq 2 or imported).
     coupled : CoupledModel
         The whole vehicle assembled element by element in physical coordinates.
-    subsystems : (Subsystem, Subsystem) or None
-        The symmetric and antisymmetric systems of eqs 21–22 for the paper's kind of
-        vehicle (beam modes, no equipment, ideal dampers); None otherwise.
+    symmetric, antisymmetric : Subsystem or None
+        The systems of eqs 21 and 22 for the paper's kind of vehicle (beam modes, no
+        equipment, ideal dampers); None otherwise (see :meth:`decoupled`).
     """
 
     vehicle: Vehicle
     bogie_abscissae: tuple[float, float]
     modes: tuple[CarbodyMode, ...]
     coupled: CoupledModel
-    subsystems: tuple[Subsystem, Subsystem] | None
+    symmetric: Subsystem | None = None
+    antisymmetric: Subsystem | None = None
 
     @property
     def route(self) -> Route:
@@ -134,26 +135,17 @@ class VehicleModel:
         symmetric and antisymmetric halves (a symmetric vehicle); "coupled": the whole
         general model.
         """
-        if self.subsystems is not None:
+        if self.symmetric is not None and self.antisymmetric is not None:
             return "decoupled"
         return "split" if self.coupled.mirror is not None else "coupled"
 
-    def _subsystem(self, index: int) -> Subsystem:
-        if self.subsystems is None:
+    def decoupled(self) -> tuple[Subsystem, Subsystem]:
+        """The symmetric and antisymmetric systems of eqs 21–22 (decoupled route only)."""
+        if self.symmetric is None or self.antisymmetric is None:
             raise ParameterError(
                 f"vehicle {self.vehicle.name!r}: the ± systems of eqs 21–22 exist only for "
                 "beam modes without equipment or series dampers; use model.coupled")
-        return self.subsystems[index]
-
-    @property
-    def symmetric(self) -> Subsystem:
-        """The symmetric system of eq 21 (decoupled route only)."""
-        return self._subsystem(0)
-
-    @property
-    def antisymmetric(self) -> Subsystem:
-        """The antisymmetric system of eq 22 (decoupled route only)."""
-        return self._subsystem(1)
+        return self.symmetric, self.antisymmetric
 
     @property
     def modal_mass(self) -> tuple[float, ...]:
@@ -322,9 +314,10 @@ def assemble_model(vehicle: Vehicle) -> VehicleModel:
     body = vehicle.carbody
     l1, l2 = body.length / 2 + body.bogie_semi_spacing, body.length / 2 - body.bogie_semi_spacing
     modes = carbody_modes(vehicle)
-    subsystems = _subsystems(vehicle, modes, l1) if vehicle.is_paper_vehicle else None
+    sym, anti = _subsystems(vehicle, modes, l1) if vehicle.is_paper_vehicle else (None, None)
     return VehicleModel(vehicle=vehicle, bogie_abscissae=(l1, l2), modes=modes,
-                        coupled=build_coupled(vehicle, modes), subsystems=subsystems)
+                        coupled=build_coupled(vehicle, modes), symmetric=sym,
+                        antisymmetric=anti)
 
 
 @dataclass(frozen=True)

@@ -32,24 +32,13 @@ __all__ = [
 ]
 
 BENDING_MODES = (2, 3)
-"""Bending-mode indices of the paper's model (paper notation) [-]; see :func:`mode_indices`."""
+"""Bending-mode indices of the paper's model (paper notation) [-]; see
+:func:`railride.model.carbody.beam_mode_indices`."""
 
 _QUADRATURE_POINTS = 64  # Gauss-Legendre nodes for eq 11; exact to round-off for n <= 3
 _PRINTED_FORM_UP_TO = 3  # eq 2 as printed for n <= 3 (today's numbers); stable form above
 
 
-def mode_indices(count: int) -> tuple[int, ...]:
-    """Paper indices n = 2 … count + 1 of the first ``count`` free-free bending modes [-].
-
-    Even n are symmetric about the carbody centre, odd n antisymmetric;
-    ``mode_indices(2) == BENDING_MODES``.
-    """
-    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
-        raise ParameterError(f"bending_modes = {count!r}: expected an integer >= 1")
-    return tuple(range(2, int(count) + 2))
-
-
-__all__ += ["mode_indices"]
 
 
 def _check_mode(n: int) -> int:

@@ -32,10 +32,22 @@ from railride.model import beam
 from railride.model.components import TabulatedMode
 from railride.model.vehicle import Vehicle
 
-__all__ = ["SYMMETRY_TOLERANCE", "CarbodyMode", "carbody_modes", "shape_matrix"]
+__all__ = ["SYMMETRY_TOLERANCE", "CarbodyMode", "beam_mode_indices", "carbody_modes",
+           "shape_matrix"]
 
 SYMMETRY_TOLERANCE = 1e-9
 """Relative tolerance for calling an imported shape symmetric or antisymmetric [-]."""
+
+
+def beam_mode_indices(count: int) -> tuple[int, ...]:
+    """Paper indices n = 2 … count + 1 of the first ``count`` free–free bending modes [-].
+
+    Even n are symmetric about the carbody centre, odd n antisymmetric;
+    ``beam_mode_indices(2) == beam.BENDING_MODES`` (the paper's model).
+    """
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise ParameterError(f"bending_modes = {count!r}: expected an integer >= 1")
+    return tuple(range(2, int(count) + 2))
 
 
 @dataclass(frozen=True)
@@ -132,7 +144,7 @@ def carbody_modes(vehicle: Vehicle) -> tuple[CarbodyMode, ...]:
     if vehicle.carbody_modes:
         return tuple(_imported(i, m, body.length) for i, m in enumerate(vehicle.carbody_modes))
     modes = []
-    for n in beam.mode_indices(vehicle.bending_modes):
+    for n in beam_mode_indices(vehicle.bending_modes):
         symmetric = n % 2 == 0
         modes.append(CarbodyMode(
             index=n,

@@ -221,5 +221,6 @@ def modal_analysis(vehicle: Vehicle | VehicleModel) -> list[Mode]:
     """
     model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
     if model.route == "decoupled":
-        return _modes_of(model.symmetric) + _modes_of(model.antisymmetric)
+        symmetric, antisymmetric = model.decoupled()
+        return _modes_of(symmetric) + _modes_of(antisymmetric)
     return _modes_of_coupled(model.coupled)
