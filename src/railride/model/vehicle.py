@@ -34,6 +34,13 @@ from typing import Any, Literal
 from railride import validation as check
 from railride.errors import ParameterError, VehicleFileError
 from railride.model import beam
+from railride.model.components import (
+    Equipment,
+    TabulatedMode,
+    check_components,
+    component_changes,
+    split_components,
+)
 from railride.units import to_si
 
 __all__ = [
@@ -247,6 +254,12 @@ class Vehicle:
 
     Build one with :func:`load_vehicle`, :func:`preset`, :meth:`from_mapping` or directly;
     every construction (including :func:`dataclasses.replace`) is validated.
+
+    The fields after ``primary`` are the optional components of
+    :mod:`railride.model.components`; their defaults give the paper's vehicle:
+    ``bending_modes`` beam modes kept (n = 2 … bending_modes + 1), ``carbody_modes``
+    imported FE modes (used instead of the beam when given), ``equipment`` items, and the
+    series stiffness of each vertical damper [N m⁻¹] (infinite: an ideal damper).
     """
 
     name: str
@@ -254,8 +267,14 @@ class Vehicle:
     bogie: Bogie
     secondary: Secondary
     primary: Primary
+    bending_modes: int = 2
+    carbody_modes: tuple[TabulatedMode, ...] = ()
+    equipment: tuple[Equipment, ...] = ()
+    secondary_damper_series_stiffness: float = math.inf
+    primary_damper_series_stiffness: float = math.inf
 
     def __post_init__(self) -> None:
+        self._check_components()
         if not isinstance(self.name, str) or not self.name.strip():
             raise check.error("name", self.name, "a non-empty string")
         if self.bogie.semi_wheelbase >= self.carbody.bogie_semi_spacing:
@@ -270,8 +289,13 @@ class Vehicle:
         Example: ``vehicle.replace(secondary__vertical_stiffness=4e5)``. The special keys
         ``carbody__first_bending_frequency`` [Hz] and
         ``carbody__first_bending_damping_ratio`` [-] set EI or µI. Validated like any
-        construction; unknown names raise :class:`ParameterError`.
+        construction; unknown names raise :class:`ParameterError`. The components of
+        :mod:`railride.model.components` are named as in
+        :func:`~railride.model.components.component_changes`.
         """
+        changes, components = component_changes(self.equipment, changes)
+        if components:
+            return dataclasses.replace(self, **components).replace(**changes)
         sections: dict[str, dict[str, float]] = {}
         for name, value in changes.items():
             section, _, key = name.partition("__")
@@ -305,6 +329,19 @@ class Vehicle:
                 new = dataclasses.replace(new, **{section: dataclasses.replace(old, **values)})
         return new
 
+    def _check_components(self) -> None:
+        check_components(self)
+
+    @property
+    def is_paper_vehicle(self) -> bool:
+        """True if the paper's decoupled ± systems (eqs 21–22) describe the vehicle.
+
+        That is: beam modes (any number of them), no equipment, ideal dampers.
+        """
+        return (not self.carbody_modes and not self.equipment
+                and math.isinf(self.secondary_damper_series_stiffness)
+                and math.isinf(self.primary_damper_series_stiffness))
+
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any], source: str = "vehicle") -> Vehicle:
         """Build a vehicle from a mapping with the TOML schema (see :data:`SCHEMA`).
@@ -320,7 +357,9 @@ class Vehicle:
         """
         prefix = f"{source}: "
         try:
-            return _from_mapping(cls, data)
+            base, components = split_components(data)
+            vehicle = _from_mapping(cls, base)
+            return dataclasses.replace(vehicle, **components) if components else vehicle
         except ParameterError as exc:
             raise VehicleFileError(prefix + str(exc)) from None
 
