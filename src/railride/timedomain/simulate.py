@@ -202,7 +202,7 @@ _BENDING = re.compile(r"\bT(\d+)\b")
 
 def _subsystems(model: VehicleModel) -> tuple[Subsystem, ...]:
     """The independent systems of the model (eqs 21–22)."""
-    return (model.symmetric, model.antisymmetric)
+    return model.decoupled()
 
 
 def carbody_participation(model: VehicleModel, system: Subsystem,
