@@ -80,21 +80,14 @@ def track_temporal_psd(track: TrackSpectrum, frequency_hz: ArrayLike,
 
 def track_wavenumber_warning(track: TrackSpectrum, band_hz: tuple[float, float],
                              speed_m_s: np.ndarray) -> None:
-    """Warn once if the band maps to wavenumbers outside the spectrum's source range."""
-    rng = track.wavenumber_range_rad_m
-    if rng is None:
-        return
-    lo = 2 * np.pi * band_hz[0] / np.max(speed_m_s)
-    hi = 2 * np.pi * band_hz[1] / np.min(speed_m_s)
-    # Below the range the acceleration PSD (∝ ω⁴) is negligible; only warn when the band
-    # needs wavenumbers the spectrum does not cover at the top or reaches well inside.
-    if hi > rng[1] or (lo < rng[0] and band_hz[0] > 0):
-        warnings.warn(
-            f"track spectrum {track.name!r} is defined for {rng[0]:.3g}..{rng[1]:.3g} rad/m "
-            f"(wavelengths {2 * np.pi / rng[1]:.3g}..{2 * np.pi / rng[0]:.3g} m); the band "
-            f"{band_hz[0]:g}..{band_hz[1]:g} Hz at these speeds needs "
-            f"{lo:.3g}..{hi:.3g} rad/m, so part of the result extrapolates the spectrum",
-            AccuracyWarning, stacklevel=3)
+    """Warn once if the band maps to wavenumbers outside the spectrum's source range.
+
+    The spectrum decides what is due (a fitted formula extrapolates, a table is zero
+    outside): :meth:`railride.track.spectra.TrackSpectrum.band_coverage_warning`.
+    """
+    message = track.band_coverage_warning(band_hz, speed_m_s)
+    if message is not None:
+        warnings.warn(message, AccuracyWarning, stacklevel=3)
 
 
 @dataclass(frozen=True)

@@ -47,6 +47,7 @@ __all__ = [
     "Sidedness",
     "TabulatedSpectrum",
     "TrackSpectrum",
+    "UNCOVERED_LOW_BAND_NEGLIGIBLE_HZ",
     "psd_from_railride",
     "psd_to_railride",
     "spatial_to_temporal_psd",
@@ -70,6 +71,14 @@ DEFAULT_WAVELENGTH_BAND_M: tuple[float, float] = (1.0, 200.0)
 """Default wavelength band (shortest, longest) of variances and synthetic profiles [m]."""
 
 _TWO_PI = 2.0 * math.pi
+
+UNCOVERED_LOW_BAND_NEGLIGIBLE_HZ: float = 0.4
+"""Below this frequency a band left uncovered by a table (the part below its first
+wavenumber, for a band starting at 0 Hz) is not reported: it is the lower corner of the
+band-limiting filter of the EN 12299 weightings (EN 12299:2009, annex A), under every
+carbody mode, and the acceleration PSD there is ∝ ω⁴ [Hz]."""
+
+_TABLE_EDGE_RTOL = 1e-12
 
 
 # The one place where PSD conventions and the spatial -> temporal change are converted
@@ -352,6 +361,41 @@ class TrackSpectrum:
             self._check_range(np.array([np.inf]))
         return self._integral(lo, hi) / math.pi
 
+    def band_coverage_warning(
+        self, band_hz: tuple[float, float], speed_m_s: NDArray[np.float64]
+    ) -> str | None:
+        """Return the warning due when a frequency band needs wavenumbers outside the range.
+
+        At speed ``V`` the band ``f`` [Hz] needs ``Omega = 2 pi f / V`` (eq 64 of
+        Dumitriu [1]). For a fitted formula, below the range the acceleration PSD
+        (∝ omega⁴) is negligible, so only the top, or a bottom reached with
+        ``band_hz[0] > 0``, is reported.
+
+        Parameters
+        ----------
+        band_hz : tuple of float
+            ``(fmin, fmax)`` of the integration band [Hz].
+        speed_m_s : numpy.ndarray
+            Speeds ``V`` > 0 [m s⁻¹].
+
+        Returns
+        -------
+        str or None
+            The message of the AccuracyWarning, or None if the band is covered.
+        """
+        rng = self.wavenumber_range_rad_m
+        if rng is None:
+            return None
+        lo = _TWO_PI * band_hz[0] / np.max(speed_m_s)
+        hi = _TWO_PI * band_hz[1] / np.min(speed_m_s)
+        if not (hi > rng[1] or (lo < rng[0] and band_hz[0] > 0)):
+            return None
+        return (
+            f"track spectrum {self.name!r} is defined for {rng[0]:.3g}..{rng[1]:.3g} rad/m "
+            f"(wavelengths {_TWO_PI / rng[1]:.3g}..{_TWO_PI / rng[0]:.3g} m); the band "
+            f"{band_hz[0]:g}..{band_hz[1]:g} Hz at these speeds needs "
+            f"{lo:.3g}..{hi:.3g} rad/m, so part of the result extrapolates the spectrum")
+
     # -- hooks for subclasses ----------------------------------------------------------
 
     def _evaluate(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -467,19 +511,22 @@ class TabulatedSpectrum(TrackSpectrum):
     """Spatial PSD interpolated log-log from a table (railride convention).
 
     Between nodes ``S`` is a power law, ``S = S_i (O / O_i)^p_i`` (linear in
-    log-log). Outside the table's range :meth:`spatial_psd` raises ParameterError
-    unless ``extrapolate`` is true; then the first / last segment's power law is
-    continued (log-log linear extrapolation of the end segments). Band variances are
-    integrated exactly over the power-law segments.
+    log-log). Outside the table's range ``S = 0`` by default: a measured spectrum says
+    nothing outside its band, so the band the table covers is the band of the results,
+    and an AccuracyWarning names the wavenumbers (or, from the pipeline, the part of the
+    frequency band at each speed) that fall outside (docs/track-tables.md). With
+    ``extrapolate`` true the first / last segment's power law is continued instead
+    (log-log linear extrapolation of the end segments). Band variances are integrated
+    exactly over the power-law segments (and over the continued end segments).
 
     Attributes
     ----------
     wavenumber_table_rad_m : numpy.ndarray
-        Strictly increasing table wavenumbers > 0 [rad/m].
+        Strictly increasing table wavenumbers > 0 [rad m⁻¹].
     psd_table_m2_rad_m : numpy.ndarray
-        ``S`` at the table wavenumbers, railride convention [m^2/(rad/m)].
+        ``S`` at the table wavenumbers, railride convention [m² (rad m⁻¹)⁻¹].
     extrapolate : bool
-        Whether to continue the end segments beyond the table [-].
+        Continue the end segments beyond the table instead of taking ``S = 0`` there [-].
     """
 
     wavenumber_table_rad_m: NDArray[np.float64] = field(repr=False)
@@ -487,6 +534,7 @@ class TabulatedSpectrum(TrackSpectrum):
     extrapolate: bool = False
 
     def __post_init__(self) -> None:
+        check.boolean("extrapolate", self.extrapolate)
         x = check.finite_array("wavenumber_table_rad_m", self.wavenumber_table_rad_m, "rad/m",
                                minimum=0.0, strict=True, ndim=1, min_size=2, increasing=True,
                                what="wavenumbers")
@@ -507,19 +555,74 @@ class TabulatedSpectrum(TrackSpectrum):
         object.__setattr__(self, "_slopes", slopes)
         object.__setattr__(self, "_cumulative", np.concatenate([[0.0], np.cumsum(seg)]))
 
+    def _outside(self, omega: NDArray[np.float64]) -> NDArray[np.bool_]:
+        # A relative tolerance keeps the end nodes inside despite unit-conversion round-off.
+        lo, hi = self.wavenumber_table_rad_m[0], self.wavenumber_table_rad_m[-1]
+        tol = _TABLE_EDGE_RTOL
+        return (omega < lo * (1 - tol)) | (omega > hi * (1 + tol))
+
+    def _table_band_text(self) -> str:
+        lo, hi = self.wavenumber_table_rad_m[0], self.wavenumber_table_rad_m[-1]
+        return (f"the table of track spectrum {self.name!r} covers {lo:.4g}..{hi:.4g} rad/m "
+                f"(wavelengths {_TWO_PI / hi:.4g}..{_TWO_PI / lo:.4g} m)")
+
     def _check_range(self, omega: NDArray[np.float64]) -> None:
         if self.extrapolate or omega.size == 0:
             return
-        lo, hi = self.wavenumber_table_rad_m[0], self.wavenumber_table_rad_m[-1]
-        tol = 1e-12
-        outside = (omega < lo * (1 - tol)) | (omega > hi * (1 + tol))
+        outside = self._outside(omega)
         if outside.any():
-            raise check.error(
-                "wavenumber", float(omega[outside][0]),
-                f"{lo:.6g} <= wavenumber <= {hi:.6g} rad/m, the range of the table of track "
-                f"spectrum {self.name!r}", unit="rad/m",
-                hint="the table has no data there; load it with extrapolate=True to continue "
-                "its end segments")
+            warnings.warn(
+                f"{self._table_band_text()}; it is evaluated at wavenumbers "
+                f"{omega[outside].min():.4g}..{omega[outside].max():.4g} rad/m outside it, "
+                "where the spectrum is taken as zero (extrapolate=True continues the end "
+                "segments log-log instead)",
+                AccuracyWarning,
+                stacklevel=3,
+            )
+
+    def band_coverage_warning(
+        self, band_hz: tuple[float, float], speed_m_s: NDArray[np.float64]
+    ) -> str | None:
+        """Return the warning due when a frequency band reaches outside the table.
+
+        At speed ``V`` the table covers ``f = V Omega / (2 pi)`` for ``Omega`` in its range
+        (eq 64 of Dumitriu [1]); outside, ``S = 0``. The part below the table is reported
+        when the band was asked to start above 0 Hz or the uncovered part reaches above
+        :data:`UNCOVERED_LOW_BAND_NEGLIGIBLE_HZ` (EN 12299's band-limiting corner); the
+        part above the table always. With ``extrapolate`` the fitted-formula rule of
+        :meth:`TrackSpectrum.band_coverage_warning` applies.
+
+        Parameters
+        ----------
+        band_hz : tuple of float
+            ``(fmin, fmax)`` of the integration band [Hz].
+        speed_m_s : numpy.ndarray
+            Speeds ``V`` > 0 [m s⁻¹].
+
+        Returns
+        -------
+        str or None
+            The message of the AccuracyWarning, or None if the band is covered.
+        """
+        if self.extrapolate:
+            return super().band_coverage_warning(band_hz, speed_m_s)
+        fmin, fmax = float(band_hz[0]), float(band_hz[1])
+        speeds = np.sort(np.unique(np.asarray(speed_m_s, dtype=float).ravel()))
+        f_lo = speeds * self.wavenumber_table_rad_m[0] / _TWO_PI
+        f_hi = speeds * self.wavenumber_table_rad_m[-1] / _TWO_PI
+        low = (fmin < f_lo * (1 - _TABLE_EDGE_RTOL)) & (
+            (fmin > 0.0) | (np.minimum(f_lo, fmax) > UNCOVERED_LOW_BAND_NEGLIGIBLE_HZ))
+        high = fmax > f_hi * (1 + _TABLE_EDGE_RTOL)
+        parts = []
+        if low.any():
+            parts.append(f"below {_speeds_hz(speeds[low], f_lo[low])}")
+        if high.any():
+            parts.append(f"above {_speeds_hz(speeds[high], f_hi[high])}")
+        if not parts:
+            return None
+        return (f"{self._table_band_text()}; of the band {fmin:g}..{fmax:g} Hz, the part "
+                + " and the part ".join(parts) + " lies outside the table, where the "
+                "spectrum is taken as zero (docs/track-tables.md)")
 
     def _segment_index(self, omega: NDArray[np.float64]) -> NDArray[np.intp]:
         x = self.wavenumber_table_rad_m
@@ -531,7 +634,10 @@ class TabulatedSpectrum(TrackSpectrum):
         x, y = self.wavenumber_table_rad_m, self.psd_table_m2_rad_m
         slopes: NDArray[np.float64] = self._slopes  # type: ignore[attr-defined]
         with np.errstate(divide="ignore", over="ignore"):
-            return y[index] * np.power(omega / x[index], slopes[index])
+            value = y[index] * np.power(omega / x[index], slopes[index])
+        if self.extrapolate:
+            return value
+        return np.where(self._outside(omega), 0.0, value)
 
     def _segment_integral(
         self, index: NDArray[np.intp], omega: NDArray[np.float64]
@@ -554,10 +660,22 @@ class TabulatedSpectrum(TrackSpectrum):
         return cumulative[index] + self._segment_integral(index, omega)
 
     def _integral(self, lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        if not self.extrapolate:  # S = 0 outside: integrate over the part inside the table
+            x = self.wavenumber_table_rad_m
+            lo, hi = np.clip(lo, x[0], x[-1]), np.clip(hi, x[0], x[-1])
         with np.errstate(invalid="ignore"):
             result = self._antiderivative(hi) - self._antiderivative(lo)
         return np.where(hi == lo, 0.0, result)
 
+
+
+def _speeds_hz(speed: NDArray[np.float64], freq: NDArray[np.float64]) -> str:
+    """``"1.2 Hz at 20 km/h"`` or ``"1.2..4.5 Hz at 20..80 km/h (3 speeds)"``."""
+    kmh = speed * 3.6
+    if speed.size == 1:
+        return f"{freq[0]:.3g} Hz at {kmh[0]:.4g} km/h"
+    return (f"{freq[0]:.3g}..{freq[-1]:.3g} Hz at {kmh[0]:.4g}..{kmh[-1]:.4g} km/h "
+            f"({speed.size} speeds)")
 
 
 # Variance
