@@ -26,7 +26,7 @@ from railride.track import constants as const
 from railride.track.spectra import FraSpectrum, OreB176Spectrum, TrackSpectrum, psd_to_railride
 from railride.track.table import read_track_spectrum_csv
 
-__all__ = ["TRACK_ALIASES", "TRACK_NAMES", "TrackName", "track_spectrum"]
+__all__ = ["TRACK_ALIASES", "TRACK_HELP", "TRACK_NAMES", "TrackName", "track_spectrum"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -53,6 +53,13 @@ TRACK_ALIASES: dict[str, str] = {
 }
 """Alias -> canonical name. The German low/high interference spectra use the ORE B176
 constants of a high/low quality track."""
+
+TRACK_HELP: str = (
+    "Track spectrum: " + ", ".join(TRACK_NAMES) + ", or a CSV table of wavenumber and PSD "
+    "with units in its header and a '# convention: one-sided|two-sided|railride' line; "
+    "zero outside the table's band (see docs/track-tables.md)."
+)
+"""Help text of the command line's ``--track`` option."""
 
 
 # Factory
@@ -103,8 +110,8 @@ def track_spectrum(spec: str | os.PathLike[str], *, extrapolate: bool = False) -
         :func:`railride.track.table.read_track_spectrum_csv` [-].
     extrapolate : bool, optional
         For a CSV table only: continue the end segments log-log linearly beyond the
-        table instead of raising ParameterError. Named spectra are closed-form and
-        ignore it [-].
+        table instead of taking the spectrum as zero there. Named spectra are
+        closed-form and ignore it [-].
 
     Returns
     -------
