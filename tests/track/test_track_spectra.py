@@ -218,7 +218,8 @@ def write_ore_table_cycles(path: Path, scale: float = 1.0, unit: str = "m^2/(cyc
     """
     n = np.geomspace(1e-3, 10.0, 400)
     p = 2.0 * ore_paper(2 * np.pi * n, PAPER_A["ore-b176-high"]) * scale
-    lines = ["# ORE B176 high quality, written by the test", f"n [1/m], psd [{unit}]"]
+    lines = ["# ORE B176 high quality, written by the test", "# convention: one-sided",
+             f"n [1/m], psd [{unit}]"]
     lines += [f"{float(a)!r}, {float(b)!r}" for a, b in zip(n, p, strict=True)]
     path.write_text("\n".join(lines) + "\n")
 
@@ -250,16 +251,22 @@ def test_csv_mm2_and_rad_units(tmp_path: Path) -> None:
     # One-sided over rad/m: P = S/pi; the file gives back S.
     omega_nodes = np.geomspace(0.01, 60.0, 50)
     rows = [f"{float(o)!r}; {float(ore_paper(o, 4.032e-7)) / math.pi!r}" for o in omega_nodes]
-    (tmp_path / "c.csv").write_text("wavenumber [rad/m]; S [m^2/(rad/m)]\n" + "\n".join(rows))
+    (tmp_path / "c.csv").write_text("wavenumber [rad/m]; S one-sided [m^2/(rad/m)]\n"
+                                    + "\n".join(rows))
     c = track_spectrum(str(tmp_path / "c.csv"))
     assert_allclose(c.spatial_psd(omega_nodes), ore_paper(omega_nodes, 4.032e-7), rtol=1e-12)
 
 
 def test_csv_range_and_extrapolation(tmp_path: Path) -> None:
-    (tmp_path / "t.csv").write_text("f [rad/m], S [m^2/(rad/m)]\n0.1, 1e-4\n1.0, 1e-6\n")
-    with pytest.raises(ParameterError, match=r"wavenumber = 2\.0 rad/m: expected "
-                                             r"0\.1 <= wavenumber <= 1 rad/m, the range of"):
-        track_spectrum(tmp_path / "t.csv").spatial_psd(2.0)
+    (tmp_path / "t.csv").write_text("# convention: one-sided\n"
+                                    "f [rad/m], S [m^2/(rad/m)]\n0.1, 1e-4\n1.0, 1e-6\n")
+    # Issue 10: outside the table the spectrum is zero (it used to raise), with a warning
+    # that names the table's band.
+    with pytest.warns(AccuracyWarning, match=r"covers 0\.1\.\.1 rad/m \(wavelengths "
+                                             r"6\.283\.\.62\.83 m\); it is evaluated at "
+                                             r"wavenumbers 2\.\.2 rad/m outside it, where the "
+                                             r"spectrum is taken as zero"):
+        assert track_spectrum(tmp_path / "t.csv").spatial_psd(2.0) == 0.0
     extra = track_spectrum(tmp_path / "t.csv", extrapolate=True)
     # Slope -2 from one segment; table values are S/pi... x pi: continuation S ~ O^-2.
     assert_allclose(extra.spatial_psd([0.01, 10.0]), math.pi * np.array([1e-2, 1e-8]),
