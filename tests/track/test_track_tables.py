@@ -186,9 +186,21 @@ HEADER = "f [rad/m], psd [m^2/(rad/m)]\n0.1, 1e-4\n1.0, 1e-6\n"
         ("f [rad/m], psd one-sided or two-sided [m^2/(rad/m)]\n0.1, 1\n0.2, 1\n",
          r"line 1, column 2 \(PSD name\) = 'psd one-sided or two-sided \[m\^2/\(rad/m\)\]': "
          r"expected at most one convention word .*; it names one-sided and two-sided"),
+        # Plausibility (track/constants.py): a unit mistake, not a track.
+        ("# convention: one-sided\nf [rad/m], psd [m^2/(rad/m)]\n1e-7, 1e-4\n1.0, 1e-6\n",
+         r"line 3, column 1 \(spatial frequency\) = 1e-07: expected a wavenumber of "
+         r"1e-06\.\.1e\+06 rad/m \(wavelengths 6\.3e-06 m to 6\.3e\+06 m\)"),
+        # ORE B176 (1.556e-4 m^2/(rad/m) one-sided at 0.02 rad/m) written in mm^2 but
+        # labelled m^2: S Omega / pi = 155.6 * 0.02 = 3.1 m^2.
+        ("# convention: one-sided\nf [rad/m], psd [m^2/(rad/m)]\n0.02, 155.6\n0.05, 43.7\n",
+         r"line 3, column 2 \(PSD\) = 155\.6: expected a PSD whose variance per unit "
+         r"ln\(wavenumber\), S Omega / pi, is > 0 and <= 1 m\^2 .*; it gives 3\.112 m\^2; "
+         r"check the unit"),
+        ("# convention: railride\nf [cycle/m], psd [mm^2/(cycle/m)]\n1, 5e-324\n2, 1e-6\n",
+         r"line 3, column 2 \(PSD\) = 5e-324: expected a PSD whose variance .* is > 0"),
     ],
 )
-def test_bad_convention_one_line_errors(tmp_path: Path, content: str, message: str) -> None:
+def test_bad_tables_one_line_errors(tmp_path: Path, content: str, message: str) -> None:
     path = tmp_path / "bad.csv"
     path.write_text(content)
     with pytest.raises(DataFileError, match=message) as info:

@@ -71,3 +71,15 @@ CM2_TO_M2: Final[float] = 1.0e-4
 
 MM2_TO_M2: Final[float] = 1.0e-6
 """Unit conversion factor from mm^2 to m^2 [m^2/mm^2]."""
+
+# --- Plausibility of a user's table (railride's own bounds, docs/track-tables.md) ------
+
+TABLE_WAVENUMBER_RANGE_RAD_M: Final[tuple[float, float]] = (1.0e-6, 1.0e6)
+"""Wavenumbers a track table may hold: wavelengths 6.3 µm to 6,300 km, far beyond any
+track measurement either way, so that only a unit mistake is refused [rad m⁻¹]."""
+
+TABLE_MAX_OCTAVE_VARIANCE_M2: Final[float] = 1.0
+"""Largest ``S(Omega) Omega / pi`` a table may hold: the variance of the irregularity per
+unit of ln(Omega), about its share in a band of a factor e in wavelength. 1 m² (1 m RMS)
+is 20 times FRA class 1 at 10 km wavelength and 1e5 times ORE B176 low quality at its
+peak; ORE B176 read with mm² as m² exceeds it below 0.1 rad/m [m²]."""

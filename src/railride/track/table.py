@@ -58,6 +58,7 @@ _FREQ_UNITS: dict[str, FrequencyUnit] = {
     "1/m": "cycle/m",
     "m^-1": "cycle/m",
 }
+_TWO_PI = 2.0 * math.pi
 _LENGTH2_UNITS: dict[str, float] = {"m^2": 1.0, "mm^2": const.MM2_TO_M2}
 _PSD_UNIT_RE = re.compile(r"^(?P<len>m\^2|mm\^2)/\((?P<freq>rad/m|cycle/m|1/m)\)$")
 _HEADER_CELL_RE = re.compile(r"^(?P<label>[^\[\]]*)\[(?P<unit>[^\[\]]+)\]\s*$")
@@ -143,6 +144,30 @@ def _resolve_convention(path: Path, stated: tuple[int, Sidedness] | None,
     return DEFAULT_CONVENTION
 
 
+def _check_plausible(file: Path, rows: list[int], freq: list[float], psd: list[float],
+                     wavenumber: np.ndarray, spatial: np.ndarray) -> None:
+    """Refuse values no track has (a unit mistake) or that overflow once converted."""
+    lo, hi = const.TABLE_WAVENUMBER_RANGE_RAD_M
+    bad = ~((wavenumber >= lo) & (wavenumber <= hi))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise check.error(
+            f"{file}: line {rows[i]}, column 1 (spatial frequency)", freq[i],
+            f"a wavenumber of {lo:g}..{hi:g} rad/m (wavelengths {_TWO_PI / hi:.2g} m to "
+            f"{_TWO_PI / lo:.2g} m)", hint=f"it is {wavenumber[i]:.4g} rad/m; check the unit",
+            kind=DataFileError)
+    share = spatial * wavenumber / math.pi
+    bad = ~(np.isfinite(share) & (spatial > 0.0) & (share <= const.TABLE_MAX_OCTAVE_VARIANCE_M2))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise check.error(
+            f"{file}: line {rows[i]}, column 2 (PSD)", psd[i],
+            f"a PSD whose variance per unit ln(wavenumber), S Omega / pi, is > 0 and <= "
+            f"{const.TABLE_MAX_OCTAVE_VARIANCE_M2:g} m^2 (1 m RMS: no track is rougher)",
+            hint=f"it gives {share[i]:.4g} m^2; check the unit (mm^2 or m^2) and the convention",
+            kind=DataFileError)
+
+
 def read_track_spectrum_csv(
     path: str | os.PathLike[str], *, extrapolate: bool = False
 ) -> TabulatedSpectrum:
@@ -190,8 +215,11 @@ def read_track_spectrum_csv(
     DataFileError
         Missing file, missing or unknown header units, an unknown convention word, a
         convention stated twice or contradicted by the PSD column's name, non-numeric
-        or non-positive cells, unsorted or duplicate frequencies, fewer than 2 rows. The
-        message names the file, the line and column, the value and what was expected.
+        or non-positive cells, unsorted or duplicate frequencies, fewer than 2 rows, and
+        values no track has once converted (a wavenumber outside
+        ``constants.TABLE_WAVENUMBER_RANGE_RAD_M``, ``S Omega / pi`` above
+        ``constants.TABLE_MAX_OCTAVE_VARIANCE_M2`` or underflowing to 0). The message
+        names the file, the line and column, the value and what was expected.
 
     Warns
     -----
@@ -218,6 +246,7 @@ def read_track_spectrum_csv(
     stated: tuple[int, Sidedness] | None = None
     freq: list[float] = []
     psd: list[float] = []
+    rows: list[int] = []
     previous_line = 0
     for line_no, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -262,6 +291,7 @@ def read_track_spectrum_csv(
                 kind=DataFileError)
         freq.append(values[0])
         psd.append(values[1])
+        rows.append(line_no)
         previous_line = line_no
     if header is None:
         raise check.error(
@@ -273,6 +303,7 @@ def read_track_spectrum_csv(
     sidedness = _resolve_convention(file, stated, header_line, label_convention)
     wavenumber = to_wavenumber_rad_m(np.array(freq), freq_unit)
     spatial = psd_to_railride(np.array(psd) * length2, frequency_unit=psd_per, sidedness=sidedness)
+    _check_plausible(file, rows, freq, psd, wavenumber, spatial)
     return TabulatedSpectrum(
         name=f"file:{file}",
         wavenumber_range_rad_m=None,
