@@ -10,7 +10,6 @@ import click
 import numpy as np
 
 from railride.model.vehicle import Vehicle, vehicle_or_preset
-from railride.track.registry import TRACK_HELP
 from railride.units import kmh_to_m_s
 
 
@@ -121,7 +120,8 @@ def check_rtol(rtol: float) -> float:
 
 track_option = click.option(
     "--track", default="ore-b176-high", show_default=True,
-    help=TRACK_HELP)
+    help="Track spectrum: ore-b176-high, ore-b176-low, german-low-interference, "
+         "german-high-interference, fra-1 … fra-6, or a CSV file.")
 
 
 def ride_options(command: Callable[..., None]) -> Callable[..., None]:

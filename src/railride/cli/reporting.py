@@ -9,7 +9,7 @@ import numpy as np
 
 from railride.cli import common
 from railride.report.build import write_report
-from railride.track.registry import TRACK_HELP
+from railride.track.registry import TRACK_NAMES
 
 DEFAULT_SPEEDS_KMH = "20:300:10"
 """Default comfort sweep on the command line [km/h]."""
@@ -36,7 +36,7 @@ def parse_speeds(text: str, name: str = "--speeds") -> np.ndarray:
               help="Speed of the Hf and acceleration-PSD figures [km/h] "
                    "(default: the median response speed).")
 @click.option("--track", default="ore-b176-high", show_default=True,
-              help=TRACK_HELP)
+              help="Track spectrum: " + ", ".join(TRACK_NAMES) + ", or a CSV file.")
 @click.option("-o", "--output", "output", default="railride-report", show_default=True,
               type=click.Path(file_okay=False, path_type=Path),
               help="Report folder (created; an existing one must be empty or a railride "

@@ -20,7 +20,6 @@ import click
 from railride.cli import common
 from railride.io.records import AXES, evaluate_file
 from railride.timedomain.random_track import simulate_on_track
-from railride.track.registry import TRACK_HELP
 from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M
 
 
@@ -44,7 +43,7 @@ def _wavelengths(text: str) -> tuple[float, float]:
 @click.option("--duration", "duration_s", type=float, help="Record length [s].")
 @click.option("--length", "length_m", type=float, help="Track length run over [m].")
 @click.option("--track", default="ore-b176-high", show_default=True,
-              help=TRACK_HELP)
+              help="Track spectrum name or CSV file.")
 @click.option("--wavelengths", default=f"{DEFAULT_WAVELENGTH_BAND_M[0]:g}:"
               f"{DEFAULT_WAVELENGTH_BAND_M[1]:g}", show_default=True,
               help="Wavelength band MIN:MAX of the synthetic profile [m].")
