@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import math
-from contextlib import nullcontext
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -35,9 +35,13 @@ def table(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def run(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, str, str]:
-    code = main([str(a) for a in args])
+    """Run the CLI; warnings go into the returned stderr text, whether the CLI prints them
+    itself (``railride: warning: ...``) or leaves them to Python."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code = main([str(a) for a in args])
     out = capsys.readouterr()
-    return code, out.out, out.err
+    return code, out.out, out.err + "".join(f"\n{w.message}" for w in caught)
 
 
 def same_band_reference(speed_m_s: float) -> object:
@@ -99,10 +103,11 @@ def test_simulate_defaults(capsys: pytest.CaptureFixture[str], table: Path,
     runs = {}
     for name, track in (("table", table), ("named", "ore-b176-high")):
         out = tmp_path / f"{name}.csv"
-        with pytest.warns(match="outside") if name == "table" else nullcontext():
-            code, _, _ = run(capsys, "simulate", "--speed", "160", "--duration", "20",
-                             "--seed", "1", "--track", track, "-o", out)
+        code, _, err = run(capsys, "simulate", "--speed", "160", "--duration", "20",
+                           "--seed", "1", "--track", track, "-o", out)
         assert code == 0
+        assert ("6.001..6.283 rad/m outside it, where the spectrum is taken as zero" in err) \
+            == (name == "table")
         runs[name] = np.genfromtxt(out, delimiter=",", names=True)
     # Same seed and band: the same components; the amplitudes differ by the interpolant
     # (<= 1.1e-4 on each bin's variance) and by the bins above 6 rad/m (lambda < 1.05 m),
@@ -115,10 +120,9 @@ def test_simulate_defaults(capsys: pytest.CaptureFixture[str], table: Path,
 def test_report_defaults(capsys: pytest.CaptureFixture[str], table: Path,
                          tmp_path: Path) -> None:
     out = tmp_path / "report"
-    with pytest.warns(match="outside the table"):
-        code, _, _ = run(capsys, "report", "--speeds", "20,200", "--response-speeds", "160",
-                         "--track", table, "-o", out)
-    assert code == 0
+    code, _, err = run(capsys, "report", "--speeds", "20,200", "--response-speeds", "160",
+                       "--track", table, "-o", out)
+    assert code == 0 and "lies outside the table" in err
     html = (out / "index.html").read_text(encoding="utf-8")
     # The report states what the table leaves out (at 20 km/h, above 5.31 Hz).
     assert "the part above 5.31 Hz at 20 km/h lies outside the table" in html
