@@ -10,7 +10,7 @@ import numpy as np
 
 from railride.cli import common
 from railride.comfort import registry
-from railride.frequency.psd import acceleration_psd
+from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
 from railride.frequency.response import partial_response
 from railride.model.vehicle import SCHEMA
 from railride.pipeline.ride import ride_comfort
@@ -81,11 +81,13 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     v = common.speed_m_s(speed)
     f = common.frequency_grid(fmin, fmax, n_points)
     vehicle = common.load(vehicle_file)
-    spectra = acceleration_psd(partial_response(vehicle, f).carbody(v), track_spectrum(track))
+    spectrum = track_spectrum(track)
+    track_wavenumber_warning(spectrum, (fmin, fmax), np.atleast_1d(v))
+    spectra = acceleration_psd(partial_response(vehicle, f).carbody(v), spectrum)
     table = spectra.to_table()
     common.write_csv(output, list(table), list(table.values()), overwrite=force)
     common.echo_written(output, f"one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} "
-                        f"km/h on track {track_spectrum(track).name}")
+                        f"km/h on track {spectrum.name}")
 
 
 @click.command(epilog=_measures_epilog(

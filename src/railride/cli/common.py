@@ -308,10 +308,10 @@ def grid_options(command: F) -> F:
 # --- track spectra and measures (the help texts come from the registries) -----------------
 
 def track_help() -> str:
-    """Help of ``--track``, built from :data:`railride.track.registry.TRACK_NAMES`."""
-    from railride.track.registry import TRACK_NAMES
+    """Help of ``--track``: :data:`railride.track.registry.TRACK_HELP` (names and CSV form)."""
+    from railride.track.registry import TRACK_HELP
 
-    return "Track spectrum: " + ", ".join(TRACK_NAMES) + ", or a CSV file."
+    return TRACK_HELP
 
 
 def track_option(command: F) -> F:
