@@ -178,7 +178,8 @@ class _UnitParser:
             self.pos += 1
             if len(power[1].lstrip("+-")) > 2:
                 raise _UnitSyntaxError(f"power {power[1]} has more than 2 digits")
-            unit = unit ** int(power[1])
+            # pint annotates PlainUnit.__pow__ as returning PlainUnit; it returns self's class
+            unit = unit ** int(power[1])  # type: ignore[assignment]
         return unit
 
 
@@ -256,7 +257,8 @@ def parse_quantity(field: str, text: str, si_unit: str) -> float:
 
 def _angle_power(unit: pint.Unit) -> float:
     base = unit_registry().Quantity(1.0, unit).to_base_units()
-    return float(dict(base.unit_items()).get("radian", 0))
+    # pint types exponents as any Scalar (complex, Decimal, ...); unit exponents are real
+    return float(dict(base.unit_items()).get("radian", 0))  # type: ignore[arg-type]
 
 
 def _convert(field: str, text: str, number: float, unit: pint.Unit, si_unit: str) -> float:

@@ -225,7 +225,7 @@ def speed_option(*, single: bool = False, default: str | None = None,
     None) and calls :func:`speeds_from_options`, which insists on exactly one of them.
     """
     if single:
-        return click.option(  # type: ignore[return-value]
+        return click.option(
             "--speed", type=SpeedType(single=True, max_count=max_count),
             required=default is None, default=default, show_default=default is not None,
             help=f"{help}: one value, e.g. 160.")
@@ -235,7 +235,7 @@ def speed_option(*, single: bool = False, default: str | None = None,
         command = click.option(
             "--speeds", "speeds", type=SpeedType(max_count=max_count), default=None,
             hidden=True, help="Old spelling of --speed, still accepted.")(command)
-        return click.option(  # type: ignore[no-any-return]
+        return click.option(
             "--speed", "speed", type=SpeedType(max_count=max_count), default=default,
             show_default=default is not None,
             help=f"{help}: {forms} (--speeds, the old spelling, works too).")(command)

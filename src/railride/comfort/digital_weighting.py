@@ -180,7 +180,8 @@ def _design_sos(name: str, fs: float) -> np.ndarray:
     for b, a in analog_sections(name):
         target = sections_response(((b, a),), grid)
 
-        def cost(log_f: float, b: np.ndarray = b, a: np.ndarray = a, t: np.ndarray = target):
+        def cost(log_f: float, b: np.ndarray = b, a: np.ndarray = a,
+                 t: np.ndarray = target) -> float:
             row = _bilinear_section(b, a, fs, math.exp(log_f))
             _, h = sps.freqz_sos(row[None, :], worN=grid, fs=fs)
             return float(np.max(np.abs(np.log(h / t))))
@@ -255,7 +256,7 @@ def digital_weighting(name: WeightingName, fs_hz: float) -> DigitalWeighting:
     """
     name = check_weighting_name(name)
     fs = _check_fs(fs_hz)
-    fs_min = minimum_sample_rate_hz(name)  # type: ignore[arg-type]
+    fs_min = minimum_sample_rate_hz(name)
     if fs < fs_min:
         raise ParameterError(
             f"fs_hz: got {describe(fs_hz)} Hz, too low for weighting {name!r}; expected "
@@ -332,7 +333,7 @@ def digital_weighting_error(
     fs = _check_fs(fs_hz)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AccuracyWarning)
-        digital = digital_weighting(name, fs)  # type: ignore[arg-type]
+        digital = digital_weighting(name, fs)
     if band_hz is None:
         f_lo, f_top = evaluation_band_hz(name)
         band = (f_lo, min(f_top, c.DIGITAL_BAND_FRACTION_OF_FS * fs))

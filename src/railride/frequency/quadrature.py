@@ -87,7 +87,7 @@ def simpson_with_error(y: np.ndarray, frequency_hz: np.ndarray) -> tuple[np.ndar
 def integrate_band(integrand: Integrand, initial_level: np.ndarray,
                    band_hz: tuple[float, float], *, rtol: float, max_level: int,
                    max_elements: int = 6_000_000, on_converged: Hook | None = None,
-                   on_progress: Callable[[int], None] | None = None) -> BandIntegrals:
+                   on_progress: Callable[[int], object] | None = None) -> BandIntegrals:
     """Integrate many cases over a band, refining each case's grid until ``rtol``.
 
     Parameters

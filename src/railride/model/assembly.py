@@ -19,7 +19,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -126,9 +126,9 @@ class VehicleModel:
     epsilon_anti: float
     lambda_sym: float
     lambda_anti: float
-    modal_mass: tuple[float, float]
-    modal_stiffness: tuple[float, float]
-    modal_damping: tuple[float, float]
+    modal_mass: tuple[float, ...]
+    modal_stiffness: tuple[float, ...]
+    modal_damping: tuple[float, ...]
     symmetric: Subsystem
     antisymmetric: Subsystem
 
@@ -199,7 +199,7 @@ def assemble_model(vehicle: Vehicle) -> VehicleModel:
 
     def build(symmetry: Symmetry, eps: float, lam: float, idx: int, rigid: float,
               names: tuple[str, ...]) -> Subsystem:
-        args = dict(eps=eps, lam=lam, ac=ac, ab=ab, hc=hc, hb=hb, symmetry=symmetry)
+        args: dict[str, Any] = dict(eps=eps, lam=lam, ac=ac, ab=ab, hc=hc, hb=hb, symmetry=symmetry)
         return Subsystem(
             symmetry=symmetry,
             mass=np.diag([rigid, mm[idx], bog.mass, bog.pitch_inertia]),

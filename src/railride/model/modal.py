@@ -71,8 +71,8 @@ def _best_pairing(items: list[int], shapes: dict[int, np.ndarray]) -> list[tuple
     best: tuple[float, list[tuple[int, int]]] = (-1.0, [])
     for k, other in enumerate(rest):
         tail = _best_pairing(rest[:k] + rest[k + 1:], shapes)
-        score = abs(float(shapes[first] @ shapes[other])) * np.prod(
-            [abs(float(shapes[a] @ shapes[b])) for a, b in tail])
+        score = abs(float(shapes[first] @ shapes[other])) * float(np.prod(
+            [abs(float(shapes[a] @ shapes[b])) for a, b in tail]))
         if score > best[0]:
             best = (score, [(first, other), *tail])
     return best[1]

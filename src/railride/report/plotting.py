@@ -163,7 +163,7 @@ def _legend_below(ax: Axes, ncol: int, **options: object) -> None:
     """A legend under the axes, never over a curve."""
     ax.legend(ncol=ncol, fontsize="small", frameon=False, loc="upper center",
               bbox_to_anchor=(0.5, 0.0), borderaxespad=LEGEND_GAP,
-              **options)  # type: ignore[arg-type]
+              **options)
 
 
 def _log_range(values: Sequence[np.ndarray], x: np.ndarray, xlim: tuple[float, float]

@@ -122,7 +122,7 @@ class EvaluationResult:
     @property
     def n_mv_xyz(self) -> float | None:
         """EN 12299 N_MV from three axes; None without x and y [-]."""
-        return self.values["n_mv_xyz"]  # type: ignore[return-value]
+        return self.values["n_mv_xyz"]
 
     @property
     def a_zp95_m_s2(self) -> float:
@@ -132,12 +132,12 @@ class EvaluationResult:
     @property
     def a_xp95_m_s2(self) -> float | None:
         """Same, Wd-weighted, x; None without x [m s⁻²]."""
-        return self.values["a_xp95_m_s2"]  # type: ignore[return-value]
+        return self.values["a_xp95_m_s2"]
 
     @property
     def a_yp95_m_s2(self) -> float | None:
         """Same, Wd-weighted, y; None without y [m s⁻²]."""
-        return self.values["a_yp95_m_s2"]  # type: ignore[return-value]
+        return self.values["a_yp95_m_s2"]
 
     @property
     def wz(self) -> float:
@@ -147,7 +147,7 @@ class EvaluationResult:
     @property
     def wz_lateral(self) -> float | None:
         """Sperling's ride index, lateral; None without y [-]."""
-        return self.values["wz_lateral"]  # type: ignore[return-value]
+        return self.values["wz_lateral"]
 
     @property
     def a_w_iso2631_m_s2(self) -> float:

@@ -170,7 +170,8 @@ def to_wavenumber_rad_m(frequency: ArrayLike, frequency_unit: FrequencyUnit) -> 
     return values * (_TWO_PI if frequency_unit == "cycle/m" else 1.0)
 
 
-def spatial_to_temporal_psd(spatial_psd_value: ArrayLike, speed_m_s: float) -> NDArray[np.float64]:
+def spatial_to_temporal_psd(spatial_psd_value: ArrayLike,
+                            speed_m_s: ArrayLike) -> NDArray[np.float64]:
     """Convert a spatial PSD sample to the temporal PSD at speed ``V``.
 
     With ``omega = V * Omega``, equal variance in corresponding bands gives
@@ -234,7 +235,7 @@ def wavelength_band_to_wavenumbers(
     """
     expected = "a pair (shortest, longest) of wavelengths in m, 0 <= shortest < longest"
     try:
-        lmin, lmax = (float(v) for v in wavelength_band_m)  # type: ignore[union-attr]
+        lmin, lmax = (float(v) for v in wavelength_band_m)
     except (TypeError, ValueError, OverflowError):
         raise check.error(field_name, wavelength_band_m, expected) from None
     if math.isnan(lmin) or math.isnan(lmax) or not (0.0 <= lmin < lmax):
@@ -364,7 +365,7 @@ class TrackSpectrum:
 
         out = np.empty(lo.shape)
         for index in np.ndindex(lo.shape):
-            value, _ = integrate.quad(integrand, lo[index], hi[index], limit=200)
+            value, _ = integrate.quad(integrand, float(lo[index]), float(hi[index]), limit=200)
             out[index] = value
         return out
 
