@@ -48,7 +48,7 @@ UNITS = [
 @contextmanager
 def time_limit(seconds):
     """Fail instead of hanging: a SIGALRM after ``seconds``."""
-    def alarm(signum, frame):
+    def alarm(signum, frame):  # noqa: ARG001 (signal API)
         raise TimeoutError(f"to_si took more than {seconds} s")
 
     previous = signal.signal(signal.SIGALRM, alarm)
@@ -66,8 +66,9 @@ def to_si_or_error(value, si_unit):
         try:
             result = to_si(FIELD, value, si_unit)
         except ParameterError as exc:
-            assert str(exc).startswith(f"{FIELD} = "), str(exc)
-            assert ": expected " in str(exc), str(exc)
+            # a helper for property tests, where both outcomes are valid: no pytest.raises
+            assert str(exc).startswith(f"{FIELD} = "), str(exc)  # noqa: PT017
+            assert ": expected " in str(exc), str(exc)  # noqa: PT017
             return None
     assert isinstance(result, float) and math.isfinite(result)
     return result

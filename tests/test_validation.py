@@ -41,7 +41,6 @@ def message(call, *args, **kwargs):
     (check.number, ("n", "3", "s"), "n", "'3'", "a number in s"),
     (check.in_range, ("rtol", 2.0, None, 0.0, 1.0), "rtol", "2.0", "a finite value in [0, 1]"),
     (check.in_range, ("f", 0.0, "Hz", 0.0, 80.0), None, None, None),
-    (check.in_range, ("f", 0.0, "Hz", 0.0, 80.0, ), None, None, None),
     (check.integer, ("n", 1.5), "n", "1.5", "an integer"),
     (check.integer, ("n", 0), None, None, None),
     (check.boolean, ("extrapolate", 1), "extrapolate", "1", "True or False"),

@@ -137,7 +137,7 @@ def test_psd_and_sweep_files_are_the_library_tables(tmp_path, capsys):
 
 
 def test_comfort_json_has_canonical_names_beside_the_old_keys(capsys):
-    code, out, _ = run(capsys, "comfort", "--speed", "120", "--json")
+    _code, out, _ = run(capsys, "comfort", "--speed", "120", "--json")
     point = json.loads(out)["results"][0]["points"]["centre"]
     assert list(point)[:9] == ["x_m", "a_rms_m_s2", "a_w_rms_m_s2", "n_mv", "a_zp95_m_s2",
                                "n_mv_en12299", "comfort_en12299", "wz", "a_w_iso2631_m_s2"]

@@ -68,7 +68,7 @@ def run(capsys, *args):
 
 
 def test_the_command_list_is_complete_and_its_summaries_current():
-    assert NAMES == list(COMMANDS)
+    assert list(COMMANDS) == NAMES
     for name in NAMES:
         assert command(name).get_short_help_str(limit=1000) == COMMANDS[name][1], name
 

@@ -65,7 +65,7 @@ def test_simulate_columns_and_values(run_file):
                                                   - spread), rtol=1e-10, atol=1e-15)
 
 
-def test_simulate_length_and_refusals(tmp_path, capsys, run_file):
+def test_simulate_length_and_refusals(tmp_path, capsys):
     out = tmp_path / "len.csv"
     code, stdout, _ = run(capsys, "simulate", "--speed", "100", "--length", "250", "--seed",
                           "1", "-o", out)
@@ -152,7 +152,7 @@ def test_evaluate_three_axes_and_index_only(tmp_path, capsys):
     assert code == 2 and "no time column" in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("text, args, message", [
+@pytest.mark.parametrize(("text", "args", "message"), [
     ("time_s,az\n0,1\n0.01,x\n", ["--column", "az=az"], "line 3, column 'az': 'x' is not a number"),
     ("time_s,az\n0,1\n0.01,nan\n", ["--column", "az=az"], "'nan'; expected a finite number"),
     ("time_s,az\n0,1\n0.02,1\n0.01,1\n", ["--column", "az=az"], "strictly increasing"),

@@ -60,7 +60,7 @@ def test_bounce_and_symmetric_bending_vanish_at_filter_zeros(coach):
 
 
 def test_bad_speed_and_frequency():
-    with pytest.raises(ParameterError, match="speed = -1.0 m/s: expected a positive"):
+    with pytest.raises(ParameterError, match=r"speed = -1\.0 m/s: expected a positive"):
         geometric_filter([1.0], -1.0, AC, AB)
     with pytest.raises(ParameterError, match="strictly increasing"):
         geometric_filter([1.0, 1.0], 10.0, AC, AB)

@@ -32,7 +32,7 @@ def test_white_noise_through_sdof(rtol):
     cases = [(1.0, 0.02), (1.0, 0.3), (8.0, 0.05), (0.9, 0.005)]
     band = (0.0, 400.0)
 
-    def integrand(level, f, idx):
+    def integrand(level, f, idx):  # noqa: ARG001 (the Integrand signature)
         return np.stack([[np.abs(sdof(f, *cases[i])) ** 2] for i in idx])
 
     start = np.full(len(cases), 6)
@@ -75,7 +75,7 @@ def test_ore_track_through_base_excited_sdof(speed):
 
     band = (0.0, 200.0)
 
-    def integrand(level, f, idx):
+    def integrand(level, f, idx):  # noqa: ARG001 (the Integrand signature)
         w = 2 * np.pi * f
         g = 2 * track.spatial_psd(w / speed) / speed
         t = (wn**2 + 2j * zeta * wn * w) / (wn**2 - w**2 + 2j * zeta * wn * w)

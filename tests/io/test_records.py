@@ -112,7 +112,7 @@ def test_time_header_prefix_semicolon_and_comments(tmp_path):
 GOOD = "time_s,az\n0.0,1\n0.01,2\n0.02,3\n0.03,4\n"
 
 
-@pytest.mark.parametrize("text, pattern", [
+@pytest.mark.parametrize(("text", "pattern"), [
     ("time_s,az\n0.0,1\n0.01,abc\n0.02,3\n",
      r"rec.csv: line 3, column 'az': 'abc' is not a number; expected a finite number"),
     ("time_s,az\n0.0,1\n0.01,nan\n0.02,3\n",

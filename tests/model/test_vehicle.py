@@ -161,14 +161,14 @@ def test_error_names_the_file(tmp_path):
 def test_not_toml_and_missing_file(tmp_path):
     p = tmp_path / "junk.toml"
     p.write_text("this is = = not toml")
-    with pytest.raises(VehicleFileError, match="junk.toml: not a valid TOML file"):
+    with pytest.raises(VehicleFileError, match=r"junk\.toml: not a valid TOML file"):
         load_vehicle(p)
     with pytest.raises(VehicleFileError, match="no such vehicle file"):
         load_vehicle(tmp_path / "absent.toml")
 
 
 def test_errors_are_value_errors():
-    with pytest.raises(ValueError, match="carbody.mass"):
+    with pytest.raises(ValueError, match=r"carbody\.mass"):
         Vehicle.from_mapping(mutate(("carbody", "mass"), -1.0))
 
 

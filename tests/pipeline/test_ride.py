@@ -100,7 +100,7 @@ def test_bad_arguments(coach):
         ride_comfort(coach, 30.0, rtol=0)
     with pytest.raises(ParameterError, match=r"measures = \['nmv'\]: expected a non-empty"):
         ride_comfort(coach, 30.0, measures=["nmv"])
-    with pytest.raises(ParameterError, match="speed = -3.0 m/s"):
+    with pytest.raises(ParameterError, match=r"speed = -3\.0 m/s"):
         ride_comfort(coach, [10.0, -3.0])
 
 

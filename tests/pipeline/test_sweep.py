@@ -20,7 +20,7 @@ def test_parameter_sweep_equals_separate_runs(coach):
 
 
 def test_parameter_sweep_validates_every_value_first(coach):
-    with pytest.raises(ParameterError, match="secondary.vertical_damping = -1.0"):
+    with pytest.raises(ParameterError, match=r"secondary\.vertical_damping = -1\.0"):
         parameter_sweep(coach, "secondary__vertical_damping", [1e4, -1.0], [30.0])
     with pytest.raises(ParameterError, match="unknown vehicle parameter"):
         parameter_sweep(coach, "secondary__damping", [1e4], [30.0])

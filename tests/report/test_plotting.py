@@ -1,5 +1,7 @@
 """Figures (issue 5): each runs with and without an Axes and plots the model's values."""
 
+import itertools
+
 import matplotlib
 import numpy as np
 import pytest
@@ -138,7 +140,7 @@ def test_comfort_vs_speed_with_comfort_bands(given, comfort_result):
     top_n = bottom.get_ylim()[1]
     spans = sorted((p.get_y(), p.get_y() + p.get_height()) for p in bottom.patches)
     edges = [0.0, *cc.COMFORT_SCALE_UPPER_BOUNDS]
-    expected = [(lo, min(hi, top_n)) for lo, hi in zip(edges[:-1], edges[1:], strict=True)
+    expected = [(lo, min(hi, top_n)) for lo, hi in itertools.pairwise(edges)
                 if lo < top_n]
     assert_allclose(np.array(spans), np.array(expected), rtol=RTOL)
     texts = {t.get_text() for t in bottom.texts}
@@ -157,14 +159,14 @@ def test_sperling_vs_speed(given, comfort_result):
         assert_allclose(line.get_ydata(), comfort_result.wz[:, j], rtol=RTOL)
 
 
-def test_bad_inputs_are_parameter_errors(comfort_result):
+def test_bad_inputs_are_parameter_errors():
     coach = preset()
     hf = geometric_filter(F, V, coach.carbody.bogie_semi_spacing, coach.bogie.semi_wheelbase)
     with pytest.raises(ParameterError, match="partial = 'coach': expected a PartialResponse"):
         plotting.plot_partial_responses("coach")
     with pytest.raises(ParameterError, match="ax = 3: expected a matplotlib Axes"):
         plotting.plot_geometric_filter(hf, ax=3)
-    with pytest.raises(ParameterError, match="speed = -1.0 m/s: expected a positive"):
+    with pytest.raises(ParameterError, match=r"speed = -1\.0 m/s: expected a positive"):
         acceleration_psd(carbody_response(coach, F, -1.0), track_spectrum("ore-b176-high"))
     two = geometric_filter(F, [40.0, 50.0], 9.5, 1.28)
     with pytest.raises(ParameterError, match="expected one speed"):
@@ -179,7 +181,7 @@ def test_bad_inputs_are_parameter_errors(comfort_result):
         plotting.plot_response_functions(carbody_response(coach, F, [V]), axes=[new_axes()])
     with pytest.raises(ParameterError, match="expected a RideComfort"):
         plotting.plot_sperling_vs_speed({"wz": 1})
-    with pytest.raises(ParameterError, match="partial = Vehicle.*expected a PartialResponse"):
+    with pytest.raises(ParameterError, match=r"partial = Vehicle.*expected a PartialResponse"):
         plotting.plot_partial_responses(coach)  # a vehicle is not a result
     with pytest.raises(ParameterError, match="strictly increasing"):
         partial_response(coach, [2.0, 1.0])
@@ -221,7 +223,7 @@ def test_partial_response_curves_follow_the_result_fields(monkeypatch):
         + [("bogie_sym_bending3", np.ndarray)])
     more = extra(**{f.name: getattr(partials, f.name) for f in dataclasses.fields(partials)},
                  bogie_sym_bending3=partials.bogie_sym_bounce * 0.5)
-    monkeypatch.setattr(type(solved), "reference_partials", lambda self: more)
+    monkeypatch.setattr(type(solved), "reference_partials", lambda self: more)  # noqa: ARG005 (a method)
     curves = plotting.partial_response_curves(solved)
     assert [c[0] for c in curves][-1] == "bogie_sym_bending3"
     labels = {c[0]: c[2] for c in curves}

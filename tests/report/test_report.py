@@ -254,7 +254,7 @@ def test_other_folder_cases(tmp_path, computed):
 
 
 def test_a_failure_leaves_no_half_written_index(tmp_path, monkeypatch):
-    def broken(*args, **kwargs):
+    def broken(*args, **kwargs):  # noqa: ARG001 (stands in for a plot function)
         raise RuntimeError("disk full while drawing")
 
     monkeypatch.setattr(report_module.plotting, "plot_sperling_vs_speed", broken)

@@ -136,10 +136,8 @@ def test_gaussian_record_matches_frequency_domain():
         g_w = psd * wt.weighting_magnitude_squared(name, f)
         ms = np.trapezoid(g_w, f)
         rel_sd = np.sqrt(np.trapezoid(g_w**2, f) / length) / ms
-        if name == "wk":
-            expected = np.sqrt(ms)
-        else:
-            expected = comfort.sperling_from_weighted_mean_square(ms)
+        expected = (np.sqrt(ms) if name == "wk"
+                    else comfort.sperling_from_weighted_mean_square(ms))
         assert_allclose(measured, expected, rtol=4 * exponent * rel_sd + 1e-3)
         # + 1e-3: digital-vs-analog weighting error at 500 Hz below 40 Hz (< 0.1 dB)
 
@@ -158,7 +156,7 @@ def test_short_record_rejected():
 
 
 def test_low_sampling_rate_rejected():
-    with pytest.raises(ParameterError, match="fs_hz: got 50.0 Hz, too low for weighting 'wb'"):
+    with pytest.raises(ParameterError, match=r"fs_hz: got 50\.0 Hz, too low for weighting 'wb'"):
         evaluate.evaluate_acceleration(np.zeros(500), 50.0)
 
 

@@ -344,7 +344,7 @@ def test_bad_profile_output(model):
         simulate(model, Broken(1e-3, 0.5), 30.0, duration_s=1.0, run_in_s=0.0)
 
     class Short(HarmonicProfile):
-        def slope(self, s):
+        def slope(self, s):  # noqa: ARG002 (the profile interface)
             return np.zeros(3)
 
     with pytest.raises(ParameterError, match=r"profile.slope returned shape \(3,\)"):
@@ -398,7 +398,7 @@ def _with_decoupled_mode(system, name, mass, stiffness, damping, at):
         stiffness=grow(system.stiffness, stiffness),
         input_damping=np.insert(system.input_damping, at, 0.0, axis=0),
         input_stiffness=np.insert(system.input_stiffness, at, 0.0, axis=0),
-        coordinates=system.coordinates[:at] + (name,) + system.coordinates[at:],
+        coordinates=(*system.coordinates[:at], name, *system.coordinates[at:]),
         energy_weights=np.insert(system.energy_weights, at, 1.0))
 
 
@@ -412,7 +412,7 @@ def test_carbody_participation_reads_the_coordinate_names(model):
     idx, shape = sim.carbody_participation(model, model.antisymmetric, x)
     assert idx == (0, 1)
     assert_allclose(shape, np.stack([x - length / 2, x3], axis=1), rtol=0, atol=0)
-    names = ("carbody roll φc [rad]",) + model.symmetric.coordinates[1:]
+    names = ("carbody roll φc [rad]", *model.symmetric.coordinates[1:])
     odd = dataclasses.replace(model.symmetric, coordinates=names)
     with pytest.raises(ValueError, match=r"'carbody roll φc \[rad\]' of the symmetric system"):
         sim.carbody_participation(model, odd, x)

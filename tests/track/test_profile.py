@@ -8,6 +8,7 @@ variance under random phases (derived below), and Welch's PSD estimate (scipy.si
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -92,7 +93,7 @@ def test_welch_psd_matches_spectrum_in_band() -> None:
     omega = 2 * np.pi * n
     segments = (eta.size - nperseg // 2) // (nperseg // 2)
     edges = np.geomspace(1 / 60.0, 1 / 3.0, 9)  # wavelengths 60 m .. 3 m, 8 groups
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    for lo, hi in itertools.pairwise(edges):
         sel = (n >= lo) & (n < hi)
         ratio = np.mean(estimate[sel] / spectrum.spatial_psd(omega[sel]))
         # Welch, Hann, 50 % overlap: relative variance of one bin ~ 1.056/segments;

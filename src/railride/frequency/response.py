@@ -131,7 +131,7 @@ class PartialResponse:
                                         vehicle.carbody.bogie_semi_spacing,
                                         vehicle.bogie.semi_wheelbase)
         hp, hm = self.sym, self.anti
-        coordinates = np.empty((4,) + cc.shape, dtype=complex)
+        coordinates = np.empty((4, *cc.shape), dtype=complex)
         coordinates[0] = hp[:, 0, 0] * cc - hp[:, 0, 1] * ss  # H1⁺, eq 42
         coordinates[1] = 1j * (hm[:, 0, 0] * sc + hm[:, 0, 1] * cs)  # H1⁻, eq 44
         coordinates[2] = hp[:, 1, 0] * cc - hp[:, 1, 1] * ss  # H2⁺, eq 43

@@ -58,7 +58,7 @@ _sigterm_lock = threading.Lock()
 _sigterm_users = 0
 
 
-def _raise_system_exit(signum: int, frame: FrameType | None) -> None:
+def _raise_system_exit(signum: int, frame: FrameType | None) -> None:  # noqa: ARG001 (signal API)
     """SIGTERM handler while a part file is open: unwind, so that it is removed."""
     raise SystemExit(_SIGTERM_EXIT_STATUS)
 

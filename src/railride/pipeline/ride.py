@@ -296,7 +296,7 @@ def _initial_level(band: tuple[float, float], speed: np.ndarray, spread_m: float
 
 def _interleave(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Merge values on a grid (a) with values at its midpoints (b) along axis 0."""
-    out = np.empty((a.shape[0] + b.shape[0],) + a.shape[1:], dtype=a.dtype)
+    out = np.empty((a.shape[0] + b.shape[0], *a.shape[1:]), dtype=a.dtype)
     out[0::2], out[1::2] = a, b
     return out
 

@@ -213,7 +213,7 @@ def _sigterm_as_exception() -> Iterator[None]:
         yield
         return
 
-    def handler(signum: int, frame: FrameType | None) -> None:
+    def handler(signum: int, frame: FrameType | None) -> None:  # noqa: ARG001 (signal API)
         raise _Terminated(signum)
 
     previous = signal.signal(signal.SIGTERM, handler)
@@ -241,7 +241,7 @@ def _signals_held() -> Iterator[None]:
         return
     pending: list[int] = []
 
-    def note(signum: int, frame: FrameType | None) -> None:
+    def note(signum: int, frame: FrameType | None) -> None:  # noqa: ARG001 (signal API)
         pending.append(signum)
 
     previous = {signum: signal.signal(signum, note) for signum in _HELD_SIGNALS}

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import base64
 import html
+import itertools
 import string
 from collections.abc import Mapping, Sequence
 from importlib.metadata import PackageNotFoundError, version
@@ -77,7 +78,7 @@ def _summary(result: RideComfort) -> str:
 def _comfort_legend() -> str:
     bounds = (0.0, *cc.COMFORT_SCALE_UPPER_BOUNDS, float("inf"))
     ranges = [f"{lo:g}–{hi:g}" if hi != float("inf") else f"≥ {lo:g}"
-              for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
+              for lo, hi in itertools.pairwise(bounds)]
     legend = " ".join(f'<span class="c{k}">&nbsp;{_e(label)}: N {r}&nbsp;</span>'
                       for k, (label, r) in enumerate(zip(cc.COMFORT_SCALE_LABELS, ranges,
                                                          strict=True)))
