@@ -113,7 +113,7 @@ def test_vanishing_series_stiffness_removes_the_damper(name):
 def test_series_dynamic_stiffness_closed_form():
     law = DynamicStiffness(3e5, 2e4, 1.5e6)
     w = 2 * np.pi * np.array([0.0, 1.0, 10.0])
-    # Maxwell: 1/s_d = 1/(iωc) + 1/ks
+    # Maxwell: 1/s_d = 1/(iωc) + 1/ks  # noqa: ERA001 (a formula, not code)
     assert_allclose(law.at(w)[1:], 3e5 + 1 / (1 / (1j * w[1:] * 2e4) + 1 / 1.5e6),
                     rtol=1e-14)
     assert law.at(w)[0] == 3e5

@@ -148,7 +148,7 @@ def test_one_clear_message_per_invalid_value(case):
 
 def test_equipment_names_must_differ():
     item = {"name": "tank", "mass": 800.0, "position": 5.0, "stiffness": 1e6, "damping": 0.0}
-    with pytest.raises(VehicleFileError, match="equipment\\[1\\].name = 'tank'"):
+    with pytest.raises(VehicleFileError, match=r"equipment\[1\]\.name = 'tank'"):
         Vehicle.from_mapping(data_with(equipment=[item, dict(item)]))
 
 

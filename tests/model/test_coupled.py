@@ -70,7 +70,7 @@ def test_split_route_agrees_with_the_coupled_route(name):
 def test_mirror_is_a_symmetry_of_the_assembled_matrices(coach):
     coupled = assemble_model(general(coach)).coupled
     r = coupled.mirror
-    laws, stiff, force = coupled._groups()
+    _laws, stiff, force = coupled._groups()
     for b in stiff:
         assert_allclose(r.T @ b @ r, b, atol=1e-12 * np.abs(b).max())
     for g in force:  # the axles swap as 1 ↔ 4, 2 ↔ 3 under x → L − x

@@ -154,7 +154,7 @@ class PartialResponse:
                                         vehicle.bogie.semi_wheelbase)
         hp, hm = self.sym, self.anti
         rows = self.model.row_symmetry
-        coordinates = np.empty((len(rows),) + cc.shape, dtype=complex)
+        coordinates = np.empty((len(rows), *cc.shape), dtype=complex)
         for r, parity in enumerate(rows):
             if parity > 0:
                 coordinates[r] = hp[:, r, 0] * cc - hp[:, r, 1] * ss  # eqs 42-43
@@ -273,7 +273,7 @@ class CarbodyResponse:
         self.at(x)  # checks the abscissae
         coefficients = np.moveaxis(self.model.carbody_shapes(x), -1, 0)
         extra = (None,) * self.bounce.ndim
-        return coefficients[(...,) + extra] * self.coordinates[(slice(None),) + (None,) * x.ndim]
+        return coefficients[(..., *extra)] * self.coordinates[(slice(None),) + (None,) * x.ndim]
 
     @property
     def centre(self) -> np.ndarray:

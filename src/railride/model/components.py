@@ -360,7 +360,7 @@ def component_changes(equipment: Sequence[Equipment], changes: Mapping[str, Any]
         elif name in ("secondary__" + SERIES_KEY, "primary__" + SERIES_KEY):
             fields[f"{name.split('__')[0]}_damper_series_stiffness"] = value
         elif name.startswith("equipment__"):
-            _, item, key = (name.split("__") + ["", ""])[:3]
+            _, item, key = ([*name.split("__"), "", ""])[:3]
             if item not in items or key not in EQUIPMENT_KEYS[1:]:
                 raise ParameterError(
                     f"{name!r}: unknown equipment parameter; expected equipment__<name>__<key> "

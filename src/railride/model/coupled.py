@@ -134,7 +134,7 @@ class CoupledModel:
                    force: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Z(ω) = −ω²M + Σ_g s_g(ω)·B_g and G(ω) = Σ_g s_g(ω)·A_g for every ω."""
         w = np.asarray(omega, dtype=float)
-        z = np.empty((w.size,) + stiff.shape[1:], dtype=complex)
+        z = np.empty((w.size, *stiff.shape[1:]), dtype=complex)
         z.real, z.imag = stiff[0], 0.0
         np.multiply(w[:, None, None], stiff[1], out=z.imag)
         rows, cols = np.nonzero(mass)
@@ -208,8 +208,8 @@ class CoupledModel:
         if route == "coupled":
             h = self.axle_partials(omega)
             flat = h.reshape(-1, 4)  # one product for all frequencies
-            return ((flat @ SYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)),
-                    (flat @ ANTISYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)))
+            return ((flat @ SYMMETRIC_MODE_SIGNS.T).reshape((*h.shape[:2], 2)),
+                    (flat @ ANTISYMMETRIC_MODE_SIGNS.T).reshape((*h.shape[:2], 2)))
         laws, stiff, force = self._groups()
         halves = []
         for basis in self.split_bases():
