@@ -259,6 +259,46 @@ class CoupledModel:
             a[2 * n + j, 2 * n + j] = -ks / cd
         return a, n
 
+    def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """First-order form ẋ = A x + B η + B₁ η̇ with x = [q, q̇, u] (time domain).
+
+        A is :meth:`free_state_matrix` (one internal coordinate u per series damper, its
+        elongation). A primary element's elongation is δ = bᵀq − aᵀη: its spring k and
+        ideal damper c add M⁻¹b(k aᵀ) to B and M⁻¹b(c aᵀ) to B₁ in the q̇ rows; a damper
+        in series with kₛ adds kₛM⁻¹b aᵀ to B there and −(kₛ/c)aᵀ to B in its u row
+        (c u̇ = kₛ(δ − u)), and nothing to B₁. The frequency response
+        (iωI − A)⁻¹(B + iωB₁) of the q rows is :meth:`axle_partials`.
+
+        Returns
+        -------
+        numpy.ndarray
+            A, square, 2nq + n_series [s⁻¹, s⁻², …].
+        numpy.ndarray
+            B, (2nq + n_series) × 4, per unit irregularity under axles 1..4.
+        numpy.ndarray
+            B₁, (2nq + n_series) × 4, per unit irregularity rate.
+        int
+            nq [-].
+        """
+        a, n = self.free_state_matrix()
+        b = np.zeros((a.shape[0], 4))
+        b_rate = np.zeros((a.shape[0], 4))
+        inv_mass = 1.0 / np.diag(self.mass)
+        j = 0
+        for e in self.elements:
+            law, scaled = e.law, inv_mass * e.connection
+            if e.axle is not None:
+                b[n:2 * n, e.axle] += law.stiffness * scaled
+            if law.is_ideal:
+                if e.axle is not None:
+                    b_rate[n:2 * n, e.axle] += law.damping * scaled
+                continue
+            if e.axle is not None:
+                b[n:2 * n, e.axle] += law.series_stiffness * scaled
+                b[2 * n + j, e.axle] = -law.series_stiffness / law.damping
+            j += 1
+        return a, b, b_rate, n
+
 
 _PAIR_NAMES = {
     ("bogie 1 bounce zb1 [m]", 1.0): "bogie bounce, in phase (zb1+zb2)/2 [m]",

@@ -58,9 +58,11 @@ from railride.errors import AccuracyWarning
 __all__ = [
     "EIGENVECTOR_CONDITION_LIMIT",
     "DiscreteSystem",
+    "FirstOrderSystem",
     "ModalRecursion",
     "SecondOrderSystem",
     "discretise",
+    "discretise_first_order",
     "phi_functions",
     "slowest_decay_time",
     "state_space",
@@ -233,30 +235,9 @@ def discretise(system: SecondOrderSystem, fs_hz: float, *,
     a, b = state_space(system)
     n = system.mass.shape[0]
     rows = tuple(range(n)) if outputs is None else tuple(int(i) for i in outputs)
-    lam, vec = np.linalg.eig(a)
-    cond = float(np.linalg.cond(vec))
-    if not math.isfinite(cond) or cond > EIGENVECTOR_CONDITION_LIMIT:
-        warnings.warn(
-            f"{name} system: eigenvector matrix condition number {cond:.3g} > "
-            f"{EIGENVECTOR_CONDITION_LIMIT:.0e}; the modal integration may be inaccurate",
-            AccuracyWarning, stacklevel=2)
-    # A is real: its eigenpairs come in conjugate pairs (LAPACK returns them exactly
-    # conjugate), whose modal coordinates are conjugate for real input. Integrate one of
-    # each pair and double its contribution to the (real) outputs.
-    keep = lam.imag >= 0
-    weight = np.where(lam.imag > 0, 2.0, 1.0)[keep]
     mp = np.linalg.solve(system.mass, system.input_damping)
     # Static equilibrium: K p = R u, ṗ = 0, i.e. x = [K⁻¹R, −M⁻¹P] u.
     x_static = np.vstack([np.linalg.solve(system.stiffness, system.input_stiffness), -mp])
-    input_modal = np.linalg.solve(vec, b)[keep]
-    static_modal = np.linalg.solve(vec, x_static)[keep]
-    lam, vec = lam[keep], vec[:, keep]
-    phi = phi_functions(lam * h)
-    psi = phi * np.array([1.0, 1.0, 2.0, 6.0])  # ψ_k = ∫ e^{μ(1−s)} s^k ds = k! φ_{k+1}
-    c00 = 2 * psi[:, 3] - 3 * psi[:, 2] + psi[:, 0]
-    c01 = -2 * psi[:, 3] + 3 * psi[:, 2]
-    c10 = psi[:, 3] - 2 * psi[:, 2] + psi[:, 1]
-    c11 = psi[:, 3] - psi[:, 2]
     # Outputs (p_i, p̈_i): p̈ = −M⁻¹K p − M⁻¹C (x_v + M⁻¹P u) + M⁻¹P u̇ + M⁻¹R u,
     # i.e. the rows of A and B belonging to p̈_i, plus M⁻¹P u̇.
     k, r = len(rows), b.shape[1]
@@ -267,6 +248,105 @@ def discretise(system: SecondOrderSystem, fs_hz: float, *,
     d_out[k:] = b[[n + i for i in rows]]
     e_out = np.zeros((2 * k, r))
     e_out[k:] = mp[list(rows)]
+    return _modal_discretisation(name, h, a, b, x_static, rows, c_out, d_out, e_out)
+
+
+@dataclass(frozen=True, eq=False)
+class FirstOrderSystem:
+    """ẋ = A x + B u + B₁ u̇ with the state x = [q, q̇, z] (z: internal states).
+
+    The first 2n entries of x are n coordinates q and their velocities; any further
+    entries are internal states (e.g. one per damper in series with a stiffness).
+
+    Attributes
+    ----------
+    state : numpy.ndarray
+        A, shape (N, N), N ≥ 2n [s⁻¹ per unit of the states].
+    input_value : numpy.ndarray
+        B, shape (N, r), multiplying u.
+    input_rate : numpy.ndarray
+        B₁, shape (N, r), multiplying u̇.
+    coordinates : int
+        n, the number of coordinates q [-].
+    """
+
+    state: np.ndarray
+    input_value: np.ndarray
+    input_rate: np.ndarray
+    coordinates: int
+
+
+def discretise_first_order(system: FirstOrderSystem, fs_hz: float, *,
+                           outputs: Sequence[int] | None = None,
+                           name: str = "the") -> DiscreteSystem:
+    """Discretise ẋ = A x + B u + B₁ u̇ exactly for piecewise-cubic Hermite input.
+
+    The rate input is removed by the state x̃ = x − B₁u: x̃̇ = A x̃ + (A B₁ + B) u, which
+    for a second-order system is the state of :func:`state_space`. The accelerations are
+    the q̇ rows of ẋ = A(x̃ + B₁u) + B u + B₁ u̇ (the equations of motion, no differencing).
+
+    Parameters
+    ----------
+    system : FirstOrderSystem
+        The system; its static equilibrium A x = −B u must exist (A invertible).
+    fs_hz : float
+        Sampling rate [Hz].
+    outputs : sequence of int, optional
+        Coordinates q_i whose displacement and acceleration are output; default all.
+    name : str, optional
+        Label of the system in warnings.
+
+    Returns
+    -------
+    DiscreteSystem
+        Modal recursion weights and output matrices (rows (q_i…, q̈_i…)).
+
+    Warns
+    -----
+    AccuracyWarning
+        If the eigenvector matrix is nearly singular (near-defective system).
+    """
+    h = 1.0 / fs_hz
+    a, b1 = system.state, system.input_rate
+    b = a @ b1 + system.input_value
+    n = system.coordinates
+    rows = tuple(range(n)) if outputs is None else tuple(int(i) for i in outputs)
+    x_static = -np.linalg.solve(a, system.input_value) - b1
+    k, size = len(rows), a.shape[0]
+    vel = [n + i for i in rows]
+    c_out = np.zeros((2 * k, size))
+    c_out[np.arange(k), rows] = 1.0
+    c_out[k:] = a[vel]
+    d_out = np.vstack([b1[list(rows)], b[vel]])
+    e_out = np.vstack([np.zeros((k, b.shape[1])), b1[vel]])
+    return _modal_discretisation(name, h, a, b, x_static, rows, c_out, d_out, e_out)
+
+
+def _modal_discretisation(name: str, h: float, a: np.ndarray, b: np.ndarray,
+                          x_static: np.ndarray, rows: tuple[int, ...], c_out: np.ndarray,
+                          d_out: np.ndarray, e_out: np.ndarray) -> DiscreteSystem:
+    """Diagonalise ẋ = A x + B u and weigh each modal coordinate for Hermite input."""
+    lam, vec = np.linalg.eig(a)
+    cond = float(np.linalg.cond(vec))
+    if not math.isfinite(cond) or cond > EIGENVECTOR_CONDITION_LIMIT:
+        warnings.warn(
+            f"{name} system: eigenvector matrix condition number {cond:.3g} > "
+            f"{EIGENVECTOR_CONDITION_LIMIT:.0e}; the modal integration may be inaccurate",
+            AccuracyWarning, stacklevel=3)
+    # A is real: its eigenpairs come in conjugate pairs (LAPACK returns them exactly
+    # conjugate), whose modal coordinates are conjugate for real input. Integrate one of
+    # each pair and double its contribution to the (real) outputs.
+    keep = lam.imag >= 0
+    weight = np.where(lam.imag > 0, 2.0, 1.0)[keep]
+    input_modal = np.linalg.solve(vec, b)[keep]
+    static_modal = np.linalg.solve(vec, x_static)[keep]
+    lam, vec = lam[keep], vec[:, keep]
+    phi = phi_functions(lam * h)
+    psi = phi * np.array([1.0, 1.0, 2.0, 6.0])  # ψ_k = ∫ e^{μ(1−s)} s^k ds = k! φ_{k+1}
+    c00 = 2 * psi[:, 3] - 3 * psi[:, 2] + psi[:, 0]
+    c01 = -2 * psi[:, 3] + 3 * psi[:, 2]
+    c10 = psi[:, 3] - 2 * psi[:, 2] + psi[:, 1]
+    c11 = psi[:, 3] - psi[:, 2]
     return DiscreteSystem(
         name=name, step_s=h, eigenvalues=lam, transition=np.exp(lam * h),
         value_weights=h * np.stack([c00, c01]), rate_weights=h**2 * np.stack([c10, c11]),
@@ -347,12 +427,12 @@ def _outputs(disc: DiscreteSystem, modal: np.ndarray, u: np.ndarray,
             + disc.output_rate_feedthrough @ u_dot)
 
 
-def slowest_decay_time(system: SecondOrderSystem) -> float:
+def slowest_decay_time(system: SecondOrderSystem | FirstOrderSystem) -> float:
     """Decay time 1/σ_min of the least-damped mode of a system [s].
 
     Parameters
     ----------
-    system : SecondOrderSystem
+    system : SecondOrderSystem or FirstOrderSystem
         The system.
 
     Returns
@@ -360,5 +440,6 @@ def slowest_decay_time(system: SecondOrderSystem) -> float:
     float
         1/min(−Re λ) over the eigenvalues λ of A; ``inf`` if a mode is undamped [s].
     """
-    sigma = float(np.min(-np.linalg.eigvals(state_space(system)[0]).real))
+    a = system.state if isinstance(system, FirstOrderSystem) else state_space(system)[0]
+    sigma = float(np.min(-np.linalg.eigvals(a).real))
     return math.inf if sigma <= 0 else 1.0 / sigma

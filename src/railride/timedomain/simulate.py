@@ -53,6 +53,7 @@ from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
 from railride.timedomain import integrator
+from railride.timedomain.general import general_channel, general_system
 from railride.timedomain.integrator import ModalRecursion, discretise
 from railride.timedomain.result import SimulationResult
 from railride.track.profile import TrackProfileLike
@@ -81,7 +82,7 @@ CHUNK_SAMPLES = 32768
 
 
 def slowest_decay_time(vehicle: Vehicle | VehicleModel) -> float:
-    """Decay time 1/σ_min of the least-damped mode of either system [s].
+    """Decay time 1/σ_min of the least-damped mode of either system (or the general one) [s].
 
     Parameters
     ----------
@@ -94,7 +95,10 @@ def slowest_decay_time(vehicle: Vehicle | VehicleModel) -> float:
         1/min(−Re λ) over the eigenvalues λ of both state matrices; ``inf`` if a mode is
         undamped [s].
     """
-    return max(integrator.slowest_decay_time(system) for system in _subsystems(_as_model(vehicle)))
+    model = _as_model(vehicle)
+    if model.route != "decoupled":
+        return integrator.slowest_decay_time(general_system(model))
+    return max(integrator.slowest_decay_time(system) for system in _subsystems(model))
 
 
 def default_run_in(vehicle: Vehicle | VehicleModel) -> float:
@@ -256,6 +260,26 @@ def carbody_participation(model: VehicleModel, system: Subsystem,
 
 InputFunction = Callable[[int, int], tuple[np.ndarray, np.ndarray]]
 
+Channel = tuple[ModalRecursion, np.ndarray, np.ndarray, int]
+"""One integrated system: its recursion, axle-to-input matrix, carbody shapes, outputs."""
+
+
+def _channels(model: VehicleModel, fs_hz: float, x_out: np.ndarray) -> list[Channel]:
+    """The systems to integrate: the ± systems (paper's route) or the general system."""
+    if model.route != "decoupled":
+        return [general_channel(model, fs_hz, x_out)]
+    channels = []
+    for system in _subsystems(model):
+        carbody, shape = carbody_participation(model, system, x_out)
+        signs = _AXLE_TO_INPUT[system.symmetry]
+        if signs.shape[0] != system.input_stiffness.shape[1]:
+            raise ValueError(f"the {system.symmetry} system has "
+                             f"{system.input_stiffness.shape[1]} inputs; expected "
+                             f"{signs.shape[0]} (eqs 17-18)")
+        disc = discretise(system, fs_hz, outputs=carbody, name=system.symmetry)
+        channels.append((ModalRecursion(disc), signs, shape, len(carbody)))
+    return channels
+
 
 def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
                inputs: InputFunction, x_out: np.ndarray,
@@ -267,16 +291,7 @@ def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
     acceleration (npts, n).
     """
     n_keep = n_total - n_skip
-    channels = []
-    for system in _subsystems(model):
-        carbody, shape = carbody_participation(model, system, x_out)
-        signs = _AXLE_TO_INPUT[system.symmetry]
-        if signs.shape[0] != system.input_stiffness.shape[1]:
-            raise ValueError(f"the {system.symmetry} system has "
-                             f"{system.input_stiffness.shape[1]} inputs; expected "
-                             f"{signs.shape[0]} (eqs 17-18)")
-        disc = discretise(system, fs_hz, outputs=carbody, name=system.symmetry)
-        channels.append((ModalRecursion(disc), signs, shape, len(carbody)))
+    channels = _channels(model, fs_hz, x_out)
     n_axles = SYMMETRIC_MODE_SIGNS.shape[1]
     axle = np.empty((n_axles, n_keep))
     disp = np.zeros((x_out.size, n_keep))
