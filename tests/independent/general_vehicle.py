@@ -55,7 +55,8 @@ def general_vehicle_toml(count=10, stations=200):
     text += f'vertical_damper_series_stiffness = "{PRIMARY_SERIES / 1e6} MN/m"\n'
     for m in mode_tables(count, stations):
         text += (f"\n[[carbody.mode]]\nfrequency = \"{float(m.frequency)!r} Hz\"\n"
-                 f"damping_ratio = {float(m.damping_ratio)!r}\nmodal_mass = \"{float(m.modal_mass)!r} kg\"\n"
+                 f"damping_ratio = {float(m.damping_ratio)!r}\n"
+                 f"modal_mass = \"{float(m.modal_mass)!r} kg\"\n"
                  f"x = [{', '.join(repr(float(v)) for v in m.x)}]\n"
                  f"shape = [{', '.join(repr(float(v)) for v in m.shape)}]\n")
     for e in EQUIPMENT:
