@@ -18,6 +18,11 @@ so that the only input is u(t), a smooth function whose time derivative u̇ is k
 every sample. The accelerations come from the equations of motion at each sample,
 p̈ = M⁻¹(−K p − C ṗ + P u̇ + R u), never from differentiating the displacement.
 
+A first-order system ẋ = A x + B u + B₁ u̇ (:class:`FirstOrderSystem`, e.g. a vehicle whose
+dampers in series with a stiffness add internal states) is treated the same way with the
+state x̃ = x − B₁u, x̃̇ = A x̃ + (AB₁ + B) u (:func:`discretise_first_order`); the
+second-order case above is B₁ = [0, M⁻¹P].
+
 Discretisation
 --------------
 A is diagonalised (A = V Λ V⁻¹; the condition number of V is checked) and each modal

@@ -18,6 +18,12 @@ Each system is integrated by :mod:`railride.timedomain.integrator`; the sizes
 (coordinates per system, inputs) are read from the model's matrices, and which coordinates
 move the carbody, and how, from their names (:func:`carbody_participation`).
 
+Any other vehicle (imported or more modes, equipment, dampers in series with a stiffness:
+``model.route`` is not "decoupled") is integrated as one first-order system with an
+internal state per series damper, driven by the four axle inputs directly
+(:mod:`railride.timedomain.general`); on the paper's vehicle the two paths agree to
+round-off (tests/timedomain/test_general_simulate.py).
+
 The state space, the discretisation, the band limit and the start-up are derived in
 docs/theory.md ("Time-domain simulation"); the error model (2πf/fs)⁴/720 and its
 measurement against the frequency domain in docs/accuracy.md, section 3.
