@@ -26,7 +26,8 @@ band, at the centre and above both bogies, with the statistical tolerance derive
 tests/independent/test_crossvalidation.py (the exact variance of a fixed-amplitude,
 random-phase mean square, 4 standard errors, plus the integrator's error power-averaged
 over the components, the midpoint-bin discretisation and ride_comfort's rtol); a shorter
-record (600 s) keeps the test quick.
+record (600 s) keeps the test quick. Measured (seed 144, 40 m/s) td/fd − 1: +0.09 % at the
+centre, −0.40 % and −0.18 % above the bogies (tolerances 1.0-2.0 %, SE 0.25-0.49 %).
 """
 
 import numpy as np
