@@ -16,6 +16,7 @@ import signal
 import stat
 import subprocess
 import sys
+import textwrap
 import time
 
 import pytest
@@ -144,19 +145,61 @@ def test_sigterm_during_a_cli_write_leaves_no_part_file(tmp_path, moment):
             deadline = time.monotonic() + 60
             seen = False
             while time.monotonic() < deadline and proc.poll() is None:
-                if any(p.name.endswith(".part") for p in tmp_path.iterdir()):
+                # once the .part file holds data (mkstemp has returned: the moment it is
+                # being created is the race of the test below)
+                if any(p.name.endswith(".part") and p.stat().st_size > 0
+                       for p in tmp_path.iterdir()):
                     seen = True
                     proc.send_signal(signal.SIGTERM)
                     break
-                time.sleep(0.002)
+                time.sleep(0.001)
             status = proc.wait(timeout=60)
+            stderr = proc.stderr.read()
         finally:
             proc.kill()
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert not [n for n in names if n.endswith(".part") or n.startswith(".")], names
-    assert seen or status == 0, f"exit {status} before any .part file was seen"
+    assert not [n for n in names if n.endswith(".part") or n.startswith(".")], (
+        names, status, stderr)
+    assert seen or status == 0, f"exit {status} before any .part file was seen: {stderr}"
     # Killed mid-write: nothing; the signal may also land just after the file was moved
     # into place: then the whole file. Never half a file.
-    assert names in ([], ["run.csv"]), names
+    assert names in ([], ["run.csv"]), (names, status, stderr)
     if names:
         assert out.read_text().count("\n") == 24001, "half a file"
+
+
+_CREATE_RACE = textwrap.dedent("""
+    import signal, sys, tempfile, threading
+    from railride.io.files import safe_output
+    # a thread started before any signal is blocked, as BLAS starts its threads at import:
+    # the kernel may deliver a process-directed SIGTERM to it
+    go = threading.Event()
+    def worker():
+        go.wait()
+        signal.pthread_kill(threading.get_ident(), signal.SIGTERM)
+    other = threading.Thread(target=worker)
+    other.start()
+    real = tempfile.mkstemp
+    def mkstemp(*args, **kwargs):
+        result = real(*args, **kwargs)
+        go.set()  # SIGTERM lands on the other thread as the part file is created
+        other.join()
+        return result
+    tempfile.mkstemp = mkstemp
+    with safe_output(sys.argv[1]) as handle:
+        handle.write("data")
+""")
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.xfail(strict=True, reason="issue 10: SIGTERM leaves a .part file when it lands "
+                   "on another thread while the part file is created (SIGTERM is blocked in "
+                   "the main thread only); in railride.io.files, no branch named for it in "
+                   "the fuzz brief")
+def test_sigterm_as_the_part_file_is_created_leaves_nothing(tmp_path):
+    out = tmp_path / "out.csv"
+    env = dict(os.environ, PYTHONPATH=SRC)
+    child = subprocess.run([sys.executable, "-c", _CREATE_RACE, str(out)], env=env,
+                           capture_output=True, text=True, timeout=60, check=False)
+    assert child.returncode == 128 + signal.SIGTERM, child.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
