@@ -62,7 +62,7 @@ TIMEOUT_S = 20.0
 """Wall-clock time after which a case fails as a hang [s]."""
 
 
-class Hang(BaseException):  # noqa: N818 - it is a condition, not an error class
+class Hang(BaseException):
     """Raised by the alarm inside a case that ran past its time."""
 
 
@@ -100,7 +100,7 @@ def _vm_size() -> int:
 @contextlib.contextmanager
 def _limits(timeout_s: float):
     """Alarm after ``timeout_s`` and cap the address space for the duration of a case."""
-    def ring(signum, frame):
+    def ring(signum, frame):  # noqa: ARG001 (a signal handler's fixed signature)
         raise Hang(f"no answer after {timeout_s:g} s")
 
     old_handler = signal.signal(signal.SIGALRM, ring)
@@ -221,8 +221,7 @@ def check_outcome(outcome: Outcome, *, output: Path | None = None,
                 outcome.describe()
         return
     assert outcome.status == 0, outcome.describe()
-    assert all(line.startswith("railride: warning: ") or line.startswith("wrote ")
-               or line.startswith("simulated ")
+    assert all(line.startswith(("railride: warning: ", "wrote ", "simulated "))
                for line in outcome.stderr.splitlines()), outcome.describe()
     problems: list[str] = []
     if output_format == "json":

@@ -86,7 +86,7 @@ def test_writers_never_replace_what_they_must_not(tmp_path_factory, writer, kind
     outcome = run_cli(args, timeout_s=10)
     check_outcome(outcome)
     leftovers = [p.name for p in tmp_path.iterdir() if p.name.endswith(".part")
-                 or p.name.startswith(".") and p.name != ".keep"]
+                 or (p.name.startswith(".") and p.name != ".keep")]
     assert not leftovers, (leftovers, outcome.describe())
     assert snapshot(target) == target_before, "the file a link points to was changed"
     replaceable = kind == "missing" or (force and kind in ("regular", "dangling-link",
@@ -122,7 +122,7 @@ def test_the_users_files_in_a_report_folder_survive_force(tmp_path_factory, user
         try:
             write_folder(folder, report, force=True)
         except (ValueError, OSError) as exc:  # a name of the user's: refused, one message
-            assert str(exc) and "\n" not in str(exc)
+            assert str(exc) and "\n" not in str(exc)  # noqa: PT017 (refusal is one outcome)
             assert not set(user).isdisjoint(report)
             break
     for name, data in user.items():
@@ -132,8 +132,7 @@ def test_the_users_files_in_a_report_folder_survive_force(tmp_path_factory, user
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
-@pytest.mark.parametrize("moment", ["while-writing"])
-def test_sigterm_during_a_cli_write_leaves_no_part_file(tmp_path, moment):
+def test_sigterm_during_a_cli_write_leaves_no_part_file(tmp_path):
     """``railride simulate -o FILE`` killed by SIGTERM while its .part file is open."""
     out = tmp_path / "run.csv"
     env = dict(os.environ, PYTHONPATH=SRC)

@@ -120,16 +120,11 @@ def test_a_table_of_the_builtin_track_reproduces_it(tmp_path, speed):
     assert math.isclose(a["a_rms_m_s2"], b["a_rms_m_s2"], rel_tol=2e-3), (a, b)
 
 
-TRACKCSV = pytest.mark.xfail(strict=True, reason="issue 10: a CSV track must work with every "
-                             "command's defaults (stated behaviour outside the table), being "
-                             "fixed on branch trackcsv")
-
-
 @pytest.mark.parametrize("command", [
-    pytest.param(["comfort", "--speed", "120", "--json"], marks=TRACKCSV, id="comfort"),
-    pytest.param(["psd", "--speed", "120", "--n", "5", "-o", "-"], marks=TRACKCSV, id="psd"),
+    pytest.param(["comfort", "--speed", "120", "--json"], id="comfort"),
+    pytest.param(["psd", "--speed", "120", "--n", "5", "-o", "-"], id="psd"),
     pytest.param(["sweep", "--parameter", "carbody.mass", "--values", "34000", "--speed",
-                  "120", "-o", "-"], marks=TRACKCSV, id="sweep"),
+                  "120", "-o", "-"], id="sweep"),
     pytest.param(["simulate", "--speed", "120", "--duration", "1", "--seed", "1", "-o", "-"],
                  id="simulate"),
 ])
@@ -141,8 +136,6 @@ def test_a_table_works_with_the_commands_defaults(tmp_path, command):
     assert outcome.status == 0, outcome.describe()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: the CSV track format and its one-/two-sided "
-                   "convention documented nowhere a user looks, being fixed on branch trackcsv")
 @pytest.mark.parametrize("command", ["comfort", "psd", "sweep", "simulate", "report"])
 def test_the_help_states_the_table_convention(command):
     outcome = run_cli([command, "--help"])

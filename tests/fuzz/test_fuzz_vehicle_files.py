@@ -47,7 +47,7 @@ def typos(text: str) -> list[str]:
     is not a typo.
     """
     number, _, unit = text.strip().partition(" ")
-    out = [
+    return [
         f"{number.replace('.', ',')} {unit}",         # decimal comma
         f"{number},5 {unit}", f"{number}.000,5 {unit}", f"{number}.000.5 {unit}",
         f"{number[:1]} {number[1:]} {unit}",          # thousands separator (space)
@@ -62,7 +62,6 @@ def typos(text: str) -> list[str]:
         "", " ", "kg", "nan kg", "inf kg", "-inf", "1e999 kg", "0x10", "1_000",
         "9**9**9 kg", "9^9^9 kg", "1" * 250, f"{number} " + "k" * 300 + "g",
     ]
-    return out
 
 
 def vehicle_file(tmp_path, old_line: str, new_line: str, name: str = "car.toml"):

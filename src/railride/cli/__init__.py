@@ -86,6 +86,10 @@ def main(argv: list[str] | None = None) -> int:
     """
     args = sys.argv[1:] if argv is None else list(argv)
     with warnings.catch_warnings():
+        # A command line reports railride's warnings (AccuracyWarning and the other
+        # UserWarnings) as one line each, whatever filters the caller set (a test run with
+        # -W error, an embedding script): they are part of the command's output.
+        warnings.filterwarnings("default", category=UserWarning)
         warnings.showwarning = show_warning
         return _run(args)
 
