@@ -11,6 +11,7 @@ __all__ = [
     "AccuracyWarning",
     "DataFileError",
     "ParameterError",
+    "PlausibilityWarning",
     "RailrideError",
     "VehicleFileError",
     "describe",
@@ -35,6 +36,13 @@ class DataFileError(ParameterError):
 
 class AccuracyWarning(UserWarning):
     """A result may be less accurate than requested (grid too coarse, band too wide)."""
+
+
+class PlausibilityWarning(UserWarning):
+    """A value lies outside what any rail vehicle has, but a study may mean it.
+
+    Raised as a warning by :mod:`railride.model.plausibility`; the computation goes on.
+    """
 
 
 def describe(value: object) -> str:

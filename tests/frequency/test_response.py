@@ -78,6 +78,7 @@ def test_reference_points_by_partial_functions(coach, v):
     assert_allclose(rp.centre_sym_bounce[0], 1.0, rtol=1e-12)
 
 
+@pytest.mark.filterwarnings("ignore::railride.errors.PlausibilityWarning")  # EI -> inf is meant
 def test_rigid_carbody_limit(coach):
     # EI → ∞: the bending coordinates are not excited (their response ∝ 1/EI), and the
     # rigid-body responses converge.

@@ -33,7 +33,7 @@ from typing import Any, Literal
 
 from railride import validation as check
 from railride.errors import ParameterError, VehicleFileError
-from railride.model import beam
+from railride.model import beam, plausibility
 from railride.units import to_si
 
 __all__ = [
@@ -109,7 +109,7 @@ _RULE_CHECKS = {
 
 
 def _check_value(field: str, value: object, rule: Rule, unit: str) -> float:
-    return _RULE_CHECKS[rule](field, value, unit)
+    return plausibility.within_limits(field, _RULE_CHECKS[rule](field, value, unit))
 
 
 def _spec(section: str, key: str) -> FieldSpec:
@@ -263,6 +263,7 @@ class Vehicle:
                 "bogie.semi_wheelbase", self.bogie.semi_wheelbase,
                 f"less than carbody.bogie_semi_spacing = {self.carbody.bogie_semi_spacing!r} m",
                 unit="m")
+        plausibility.check(self)
 
     def replace(self, **changes: float) -> Vehicle:
         """Return a copy with parameters changed, named ``section__key``.
