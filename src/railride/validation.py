@@ -33,6 +33,7 @@ Example: ``carbody.mass = -3.0 kg: expected a positive, finite value in kg``.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable
 from numbers import Integral, Real
 from typing import Any
@@ -40,10 +41,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from railride.errors import ParameterError, describe
+from railride.errors import ParameterError, PlausibilityWarning, describe
 
 __all__ = [
+    "MAX_SPEED_KMH",
+    "MIN_SPEED_KMH",
     "MISSING",
+    "PLAUSIBLE_SPEED_KMH",
     "boolean",
     "error",
     "finite",
@@ -61,6 +65,19 @@ __all__ = [
     "speeds_m_s",
     "unit_label",
 ]
+
+
+MIN_SPEED_KMH = 1.0
+"""Slowest speed accepted [km h⁻¹]: below it the comfort band needs track wavelengths of
+millimetres, outside every track spectrum, and 1/V overflows for tiny speeds."""
+
+PLAUSIBLE_SPEED_KMH = 600.0
+"""Fastest plausible speed [km h⁻¹]: the wheel-rail record is 574.8 km/h (TGV V150, 2007);
+above it a :class:`~railride.errors.PlausibilityWarning`."""
+
+MAX_SPEED_KMH = 1200.0
+"""Fastest speed accepted [km h⁻¹]: about the speed of sound in air (1235 km/h), twice
+the wheel-rail record; no wheel-rail vehicle and no track spectrum reaches it."""
 
 
 class _Missing:
@@ -364,7 +381,28 @@ def speeds_m_s(field: str, value: ArrayLike) -> NDArray[np.float64]:
             raise error(field, speed.item(), expected, unit="m/s")
         index = tuple(int(i) for i in np.argwhere(bad)[0])
         raise error(field, speed[index].item(), expected, unit="m/s", index=index)
+    _speed_ranges(field, speed)
     return speed
+
+
+def _speed_ranges(field: str, speed: NDArray[np.float64]) -> None:
+    """Refuse speeds outside [MIN_SPEED_KMH, MAX_SPEED_KMH]; warn above PLAUSIBLE_SPEED_KMH."""
+    kmh = speed * 3.6
+    refused = (kmh < MIN_SPEED_KMH) | (kmh > MAX_SPEED_KMH)
+    if refused.any():
+        index = tuple(int(i) for i in np.argwhere(refused)[0]) if speed.ndim else None
+        value = speed[index].item() if index is not None else speed.item()
+        raise error(field, value, f"a speed in [{MIN_SPEED_KMH / 3.6:.4g}, "
+                    f"{MAX_SPEED_KMH / 3.6:.4g}] m/s ({MIN_SPEED_KMH:g} to {MAX_SPEED_KMH:g} "
+                    "km/h)", unit="m/s", index=index,
+                    hint=f"{value * 3.6:.6g} km/h is outside what any wheel-rail vehicle runs")
+    if (kmh > PLAUSIBLE_SPEED_KMH).any():
+        value = float(speed.max())
+        message = error(field, value, f"a speed of at most {PLAUSIBLE_SPEED_KMH / 3.6:.4g} m/s "
+                        f"({PLAUSIBLE_SPEED_KMH:g} km/h)", unit="m/s",
+                        hint=f"{value * 3.6:.6g} km/h is above the wheel-rail record, "
+                             "574.8 km/h; computed anyway")
+        warnings.warn(str(message), PlausibilityWarning, stacklevel=4)
 
 
 def speed_m_s(field: str, value: object) -> float:
