@@ -95,7 +95,7 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
               help="Vehicle parameter as in the TOML file, e.g. secondary.vertical_stiffness "
                    "or carbody.first_bending_frequency.")
 @click.option("--values", "values", required=True,
-              help='Comma-separated values, SI or with units, e.g. "200 kN/m,300 kN/m".')
+              help='Values separated by ";" (or ","), SI or with units, e.g. "200 kN/m; 300 kN/m".')
 @common.ride_options
 @common.output_option
 @common.force_option
@@ -115,7 +115,8 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
         known = [f"{s}.{f.key}" for s, specs in SCHEMA.items() for f in specs]
         raise click.BadParameter(f"{parameter!r}: unknown; expected one of {known}",
                                  param_hint="'--parameter'")
-    numbers = [to_si(parameter, _number_or_text(item), spec.unit) for item in values.split(",")]
+    numbers = [to_si(parameter, _number_or_text(item), spec.unit)
+               for item in common.parse_values(values)]
     vehicle = common.load(vehicle_file)
     result = parameter_sweep(vehicle, f"{section}__{key}", numbers, v,
                              track=track_spectrum(track), band_hz=band, rtol=rtol,

@@ -39,8 +39,12 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_TRACK",
+    "MAX_FREQUENCIES",
     "MAX_SPEEDS",
+    "MAX_TABLE_ROWS",
+    "MAX_VALUES",
     "SpeedType",
+    "check_rows",
     "echo_written",
     "force_folder_option",
     "force_option",
@@ -52,6 +56,7 @@ __all__ = [
     "one_line",
     "output_option",
     "parse_speeds",
+    "parse_values",
     "positive_float",
     "ride_options",
     "show_warning",
@@ -69,8 +74,18 @@ __all__ = [
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-MAX_SPEEDS = 100_000
-"""Most speeds a ``--speed`` list or range may expand to, unless a command says less [-]."""
+MAX_SPEEDS = 10_000
+"""Most speeds a ``--speed`` list or range may expand to, unless a command says less [-]
+(1 to 1200 km/h in steps of 0.12 km/h)."""
+
+MAX_FREQUENCIES = 1_000_000
+"""Most points of a ``--n`` frequency grid [-] (0-20 Hz every 20 µHz)."""
+
+MAX_TABLE_ROWS = 10_000_000
+"""Most rows (speeds × frequencies) of a written table [-], about 1 GB of CSV."""
+
+MAX_VALUES = 1000
+"""Most values of ``sweep --values`` [-]."""
 
 DEFAULT_TRACK = "ore-b176-high"
 """Track spectrum used when ``--track`` is not given."""
@@ -87,8 +102,18 @@ def show_warning(message: Warning | str, category: type[Warning], filename: str,
 
     Installed as :func:`warnings.showwarning` by :func:`railride.cli.main`; Python's raw
     ``file:line: Category: message`` format names our source files, not the user's input.
+    A message repeated in one run (the same value checked by several stages, under another
+    name) is shown once.
     """
-    click.echo(f"railride: warning: {one_line(str(message))}", err=True)
+    text = one_line(str(message))
+    ctx = click.get_current_context(silent=True)
+    if ctx is not None:  # one line per message and run: stages check the same value again
+        shown = ctx.find_root().meta.setdefault("railride.warnings_shown", set())
+        body = text.partition(" = ")[2] or text
+        if body in shown:
+            return
+        shown.add(body)
+    click.echo(f"railride: warning: {text}", err=True)
 
 
 # --- the vehicle --------------------------------------------------------------------------
@@ -100,9 +125,14 @@ vehicle_argument = click.argument(
 
 def load(vehicle_file: Path | None) -> Vehicle:
     """The vehicle from the file, or the preset "coach" (the library checks it)."""
+    from railride.errors import VehicleFileError
     from railride.model.vehicle import vehicle_or_preset
 
-    return vehicle_or_preset(vehicle_file)
+    try:
+        return vehicle_or_preset(vehicle_file)
+    except RecursionError:  # tomllib recurses once per nesting level
+        raise VehicleFileError(f"{vehicle_file}: not a valid vehicle file (arrays or tables "
+                               "nested too deeply to read)") from None
 
 
 # --- speeds [km/h] ------------------------------------------------------------------------
@@ -122,8 +152,14 @@ def speed_m_s(speed_kmh: float, name: str = "--speed") -> float:
     report it in m/s.
     """
     from railride.units import kmh_to_m_s
+    from railride.validation import MAX_SPEED_KMH, MIN_SPEED_KMH
 
-    return float(kmh_to_m_s(positive_float(name, speed_kmh, "km/h")))
+    positive_float(name, speed_kmh, "km/h")
+    if not MIN_SPEED_KMH <= speed_kmh <= MAX_SPEED_KMH:
+        raise click.BadParameter(f"{speed_kmh:g} km/h: expected {MIN_SPEED_KMH:g} to "
+                                 f"{MAX_SPEED_KMH:g} km/h, what a wheel-rail vehicle can run "
+                                 "(the record is 574.8 km/h)", param_hint=f"'{name}'")
+    return float(kmh_to_m_s(speed_kmh))
 
 
 def _kmh_list(text: str, name: str) -> list[float]:
@@ -263,6 +299,43 @@ def speeds_from_options(speed: np.ndarray | str | None, speeds: np.ndarray | str
     return parse_speeds(value, name) if isinstance(value, str) else value
 
 
+def check_rows(n_speeds: int, n_points: int) -> None:
+    """Refuse a table of more than :data:`MAX_TABLE_ROWS` rows (speeds × --n)."""
+    if n_speeds * n_points > MAX_TABLE_ROWS:
+        raise click.BadParameter(
+            f"{n_points} points x {n_speeds} speeds = {n_speeds * n_points} rows: expected at "
+            f"most {MAX_TABLE_ROWS}; use fewer speeds or points, or several runs",
+            param_hint="'--n'")
+
+
+# --- sweep values -------------------------------------------------------------------------
+
+def parse_values(text: str, name: str = "--values") -> list[str]:
+    """Split a ``--values`` list on ';', or on ',' when it holds no ';'.
+
+    A comma list whose item is a bare unit (``"1,5 t"`` → ``"1"``, ``"5 t"``) is refused
+    with the decimal-comma hint: write ``1.5 t``, or separate with ';'.
+    """
+    import re
+
+    items = [item.strip() for item in text.split(";" if ";" in text else ",")]
+    if len(items) > MAX_VALUES:
+        raise click.BadParameter(f"{len(items)} values: expected at most {MAX_VALUES}",
+                                 param_hint=f"'{name}'")
+    if any(not item for item in items):
+        raise click.BadParameter(f"{text[:60]!r}: an empty value; expected values separated "
+                                 "by ';' or ','", param_hint=f"'{name}'")
+    if ";" not in text:
+        for first, second in zip(items, items[1:], strict=False):
+            if re.fullmatch(r"[+-]?\d+", first) and re.fullmatch(r"\d+\s*[^\d\s.eE].*", second):
+                raise click.BadParameter(
+                    f"{first!r}, {second!r} in {text[:60]!r}: a number then a number with a "
+                    f"unit is ambiguous; did you mean '{first}.{second}' (a decimal point, not "
+                    "a comma)? Separate values with ';' to be unambiguous",
+                    param_hint=f"'{name}'")
+    return items
+
+
 # --- frequencies [Hz] ---------------------------------------------------------------------
 
 def frequency_band(fmin: float, fmax: float) -> tuple[float, float]:
@@ -282,6 +355,9 @@ def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
     frequency_band(fmin, fmax)
     if n < 2:
         raise click.BadParameter(f"{n}: expected at least 2 points", param_hint="'--n'")
+    if n > MAX_FREQUENCIES:
+        raise click.BadParameter(f"{n}: expected at most {MAX_FREQUENCIES} points",
+                                 param_hint="'--n'")
     return np.linspace(fmin, fmax, n)
 
 

@@ -40,6 +40,7 @@ def frf(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray 
     """
     v = common.speeds_from_options(speed, speeds)
     f = common.frequency_grid(fmin, fmax, n_points)
+    common.check_rows(v.size, n_points)
     vehicle = common.load(vehicle_file)
     response = partial_response(vehicle, f).carbody(v[0] if v.size == 1 else v)
     table = response.to_table(x_m)

@@ -39,7 +39,10 @@ from railride.track.spectra import (
     wavelength_band_to_wavenumbers,
 )
 
-__all__ = ["TrackProfile", "TrackProfileLike", "synthesize_profile"]
+__all__ = ["MAX_COMPONENTS", "TrackProfile", "TrackProfileLike", "synthesize_profile"]
+
+MAX_COMPONENTS = 20_000_000
+"""Most harmonic components of one synthetic profile (~1 GB of tables) [-]."""
 
 _TAYLOR_TERMS = 18  # (pi/4)^18 / 18! < 1e-17: truncation below double round-off
 _CHUNK_POSITIONS = 65536  # positions per chunk of the fast evaluation
@@ -341,6 +344,11 @@ def synthesize_profile(
                 stacklevel=2,
             )
     seed_value = _check_seed(seed)
+    if count > MAX_COMPONENTS:
+        raise ParameterError(
+            f"length_m = {length!r} m: expected a profile of at most {MAX_COMPONENTS} "
+            f"components; the band {band[0]:g}-{band[1]:g} m over this length needs {count:.4g}"
+            "; synthesise shorter profiles or a narrower band")
     step = (omega_hi - omega_lo) / count
     edges = omega_lo + step * np.arange(count + 1)
     edges[-1] = omega_hi
