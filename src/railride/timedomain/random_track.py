@@ -27,20 +27,17 @@ from railride.timedomain.simulate import (
     _positive_finite,
     _run_in,
     _scalar_speed,
+    check_samples,
     simulate,
 )
 from railride.track.profile import synthesize_profile
 from railride.track.registry import track_spectrum
 from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M, TrackSpectrum
 
-__all__ = ["MAX_SAMPLES", "PROFILE_MARGIN_M", "SEED_LIMIT", "simulate_on_track"]
+__all__ = ["PROFILE_MARGIN_M", "SEED_LIMIT", "simulate_on_track"]
 
 PROFILE_MARGIN_M = 1.0
 """Extra profile length beyond the axles' first and last positions [m]."""
-
-MAX_SAMPLES = 4_000_000
-"""Most time steps (run-in included) one run may take [-]: about 2 GB of memory at
-~500 bytes a step (5.5 h at 200 Hz). Longer records: several runs with different seeds."""
 
 SEED_LIMIT = 2**31
 """A seed drawn for the caller is uniform in 0 … SEED_LIMIT − 1 [-]."""
@@ -106,13 +103,7 @@ def simulate_on_track(vehicle: Vehicle | VehicleModel,
         ) from None
     _check_band_values(band, speed, fs)
     run_in = _run_in(model, run_in_s)
-    steps = (run_in + duration) * fs
-    if steps > MAX_SAMPLES:
-        raise ParameterError(
-            f"duration_s = {duration!r} s: expected (run-in {run_in:.4g} s + duration) x "
-            f"{fs:g} Hz <= {MAX_SAMPLES} samples; it gives {steps:.4g} (memory about "
-            f"{steps * 500 / 1e9:.3g} GB); split the record into runs of at most "
-            f"{MAX_SAMPLES / fs - run_in:.6g} s with different seeds, or lower fs_hz")
+    check_samples(duration, run_in, fs)
     if seed is None:
         seed = secrets.randbelow(SEED_LIMIT)
     body = model.vehicle

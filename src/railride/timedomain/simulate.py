@@ -60,8 +60,10 @@ from railride.track.profile import TrackProfileLike
 __all__ = [
     "CHUNK_SAMPLES",
     "MAX_DEFAULT_RUN_IN_S",
+    "MAX_SAMPLES",
     "RUN_IN_DECAY",
     "SimulationResult",
+    "check_samples",
     "TrackProfileLike",
     "carbody_participation",
     "default_run_in",
@@ -72,6 +74,10 @@ __all__ = [
 
 RUN_IN_DECAY = 1e-8
 """Factor by which the slowest mode's start-up transient decays over the default run-in [-]."""
+
+MAX_SAMPLES = 4_000_000
+"""Most time steps (run-in included) one run may take [-]: about 2 GB of memory at
+~500 bytes a step (5.5 h at 200 Hz). Longer records: several runs with different seeds."""
 
 MAX_DEFAULT_RUN_IN_S = 600.0
 """Cap of the default run-in, reached only by (nearly) undamped modes [s]."""
@@ -316,6 +322,28 @@ def _check_profile_values(name: str, values: np.ndarray, expected: tuple[int, ..
     return values
 
 
+def check_samples(duration_s: float, run_in_s: float, fs_hz: float) -> None:
+    """Refuse a run of more than :data:`MAX_SAMPLES` steps before any memory is taken.
+
+    Parameters
+    ----------
+    duration_s : float
+        Record length [s].
+    run_in_s : float
+        Run-in before the record [s].
+    fs_hz : float
+        Sampling rate [Hz].
+    """
+    steps = (run_in_s + duration_s) * fs_hz
+    if steps > MAX_SAMPLES:
+        raise ParameterError(
+            f"duration_s = {duration_s!r} s: expected (run-in {run_in_s:.4g} s + duration) x "
+            f"{fs_hz:g} Hz <= {MAX_SAMPLES} samples; it gives {steps:.4g} (memory about "
+            f"{steps * 500 / 1e9:.3g} GB); split the record into runs of at most "
+            f"{max(MAX_SAMPLES / fs_hz - run_in_s, 0.0):.6g} s with different seeds, or lower "
+            "fs_hz")
+
+
 def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m_s: float, *,
              duration_s: float, fs_hz: float = 200.0, x_m: Sequence[float] = (),
              start_position_m: float = 0.0, run_in_s: float | None = None,
@@ -378,6 +406,7 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
             f"start_position_m = {describe(start_position_m)}: expected a finite position [m]"
         )
     run_in = _run_in(model, run_in_s)
+    check_samples(duration, run_in, fs)
     if not (callable(getattr(profile, "elevation", None))
             and callable(getattr(profile, "slope", None))):
         raise ParameterError(
