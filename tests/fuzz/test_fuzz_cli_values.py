@@ -51,8 +51,6 @@ def test_single_speed_commands_refuse_lists(value, data):
     assert outcome.status == 2, outcome.describe()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: speeds above what any rail vehicle runs "
-                   "(and --speed 1e-320: a traceback), being fixed on branch plausible")
 @settings(max_examples=budget(10))
 @given(speed=st.sampled_from(["5000", "1e4", "1e6", "1e308", "1e-320", "1e-300", "1e-9"]))
 @example(speed="5000")
@@ -87,8 +85,6 @@ def test_extreme_frequencies_write_nothing_non_finite(fmax, command):
     check_outcome(outcome, output_format="csv")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: unbounded work (--n 1e9, --fs 1e9, --length "
-                   "1e300: MemoryError/traceback), being fixed on branch plausible")
 @pytest.mark.parametrize("args", [
     ["frf", "--speed", "100", "--n", "1000000000", "-o", "-"],
     ["psd", "--speed", "100", "--n", "1000000000", "-o", "-"],
@@ -163,8 +159,6 @@ def test_sweep_value_lists_are_one_line_or_plausible(parameter, data):
     check_outcome(outcome, output_format="csv")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: sweep value lists of implausible vehicles "
-                   "(a carbody of 1e-300 kg) run with exit 0, being fixed on branch plausible")
 @pytest.mark.parametrize("values", ["1e-300", "1e-300,34000", "1e15"])
 def test_sweep_of_implausible_values_is_refused_or_warned(values):
     outcome = run_cli(["sweep", "--parameter", "carbody.mass", "--values", values,

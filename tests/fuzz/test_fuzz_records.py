@@ -145,8 +145,8 @@ def test_fs_option_is_one_line_or_plausible(tmp_path, fs, with_time):
 
 @pytest.mark.parametrize("fs", [
     pytest.param(1e308, marks=pytest.mark.xfail(
-        strict=True, reason="issue 10: unbounded work / tracebacks: evaluate --fs 1e308 on a "
-        "file without a time column (OverflowError), being fixed on branch plausible")),
+        strict=True, reason="issue 10: evaluate --fs 1e308 on a file without a time column "
+        "(OverflowError), being fixed on branch records")),
     1e300, 1e-320])
 def test_absurd_sampling_rates_are_one_line(tmp_path, fs):
     text = "az\n" + "\n".join(f"{a:.9g}" for a in signal_m_s2(0)) + "\n"

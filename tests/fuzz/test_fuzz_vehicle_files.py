@@ -136,8 +136,6 @@ def test_wrong_toml_types_are_one_line(tmp_path, key, value):
     check_outcome(run_cli(["modes", "--json", str(path)]), output_format="json")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: tracebacks (TOML nested arrays 1000 deep "
-                   "give RecursionError); no branch named for it in the fuzz brief")
 @pytest.mark.parametrize("depth", [1000, 5000])
 def test_deeply_nested_arrays_are_one_line(tmp_path, depth):
     path = vehicle_file(tmp_path, "mass = 34000.0", "mass = " + "[" * depth + "]" * depth)
@@ -175,8 +173,6 @@ def toml_float(value: float) -> str:
     return repr(value)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: implausible vehicles (a carbody of 5e-324 "
-                   "or 1e-300 kg, 1e15 m), being fixed on branch plausible")
 @settings(max_examples=budget(60))
 @given(line=st.sampled_from(KEYS_AND_LINES), value=st.sampled_from(EXTREMES),
        scale=st.sampled_from([1.0, 0.5, 3.0]))
@@ -193,21 +189,19 @@ def test_extreme_values_are_refused_or_give_plausible_comfort(tmp_path, line, va
             break
 
 
-PLAUSIBLE = pytest.mark.xfail(strict=True, reason="issue 10: implausible vehicles, being "
-                              "fixed on branch plausible")
 
 
 @pytest.mark.parametrize("changes", [
-    pytest.param({"length = 26.4": "length = 1e15"}, marks=PLAUSIBLE, id="length-1e15"),
-    pytest.param({"semi_wheelbase = 1.28": "semi_wheelbase = 1e-9"}, marks=PLAUSIBLE,
+    pytest.param({"length = 26.4": "length = 1e15"}, id="length-1e15"),
+    pytest.param({"semi_wheelbase = 1.28": "semi_wheelbase = 1e-9"},
                  id="wheelbase-1e-9"),
-    pytest.param({"bogie_semi_spacing = 9.5": "bogie_semi_spacing = 13.0"}, marks=PLAUSIBLE,
+    pytest.param({"bogie_semi_spacing = 9.5": "bogie_semi_spacing = 13.0"},
                  id="axles-beyond-ends"),
     pytest.param({"semi_wheelbase = 1.28": "semi_wheelbase = 9.5"}, id="axles-at-centre"),
-    pytest.param({"link_height_carbody = 1.3": "link_height_carbody = 1e6"}, marks=PLAUSIBLE,
+    pytest.param({"link_height_carbody = 1.3": "link_height_carbody = 1e6"},
                  id="link-1e6"),
     pytest.param({"first_bending_damping_ratio = 0.02": "first_bending_damping_ratio = 1.5"},
-                 marks=PLAUSIBLE, id="damping-1.5"),
+                 id="damping-1.5"),
 ])
 def test_implausible_vehicles_are_refused_or_warned(tmp_path, changes):
     """Each vehicle no rail vehicle could be: exit 2, or exit 0 with a warning."""

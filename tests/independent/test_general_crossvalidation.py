@@ -34,8 +34,8 @@ import numpy as np
 import pytest
 from general_vehicle import general_vehicle
 from numpy.testing import assert_allclose
-from test_crossvalidation import BAND_M, FS, K_SE, RC_RTOL, exact_ms_variance
 
+from independent.test_crossvalidation import BAND_M, FS, K_SE, RC_RTOL, exact_ms_variance
 from railride.frequency.response import carbody_response
 from railride.model.assembly import assemble_model
 from railride.pipeline.ride import ride_comfort

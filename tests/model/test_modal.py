@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
-from test_full_model import full_model_matrices
 
+from independent.test_full_model import full_model_matrices
 from railride.model.modal import modal_analysis
 from vehicles import variants
 

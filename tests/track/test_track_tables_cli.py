@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
-from test_track_tables import TABLE_BAND_RAD_M, ore_paper, write_table
 
 from railride.cli import main
 from railride.frequency.psd import acceleration_psd
@@ -25,6 +24,7 @@ from railride.frequency.response import partial_response
 from railride.model.vehicle import preset
 from railride.pipeline.ride import ride_comfort
 from railride.track.registry import track_spectrum
+from track.test_track_tables import TABLE_BAND_RAD_M, ore_paper, write_table
 
 RMS_RTOL = 2.6e-4
 

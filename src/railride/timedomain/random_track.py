@@ -27,6 +27,7 @@ from railride.timedomain.simulate import (
     _positive_finite,
     _run_in,
     _scalar_speed,
+    check_samples,
     simulate,
 )
 from railride.track.profile import synthesize_profile
@@ -102,6 +103,7 @@ def simulate_on_track(vehicle: Vehicle | VehicleModel,
         ) from None
     _check_band_values(band, speed, fs)
     run_in = _run_in(model, run_in_s)
+    check_samples(duration, run_in, fs)
     if seed is None:
         seed = secrets.randbelow(SEED_LIMIT)
     body = model.vehicle
