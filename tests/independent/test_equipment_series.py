@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from railride.errors import PlausibilityWarning
 from railride.frequency.response import partial_response
 from railride.model.components import Equipment
 from railride.model.elements import DynamicStiffness
@@ -40,8 +41,9 @@ def test_rigid_carbody_with_equipment_is_the_two_dof_absorber(coach):
     # and m_e z̈e + s_e(z_e − zc) = 0, giving zc/zb⁺ = 4s_z/(−ω²m_c + 4s_z + s_e − s_e²/(s_e
     # − ω²m_e)) with s = k + iωc per element.
     item = Equipment("transformer", 2500.0, coach.carbody.length / 2, 2.0e6, 3e3)
-    vehicle = dataclasses.replace(coach.replace(carbody__first_bending_frequency=1e4),
-                                  equipment=(item,))
+    with pytest.warns(PlausibilityWarning, match="first_bending_frequency"):  # on purpose
+        vehicle = dataclasses.replace(coach.replace(carbody__first_bending_frequency=1e4),
+                                      equipment=(item,))
     pr = partial_response(vehicle, F)
     assert pr.model.route == "split"
     names = pr.model.coordinates
