@@ -55,6 +55,7 @@ from railride.comfort.spectral import (
 from railride.errors import ParameterError, describe
 
 __all__ = [
+    "HARD_MAX_NODES",
     "MAX_NODES",
     "MIN_NODES",
     "karhunen_loeve_eigenvalues",
@@ -69,8 +70,18 @@ MIN_NODES = 32
 MAX_NODES = 256
 """Default cap on the Nyström size (resolves the kernel to 12.8 Hz for T = 5 s) [-]."""
 
+HARD_MAX_NODES = 2048
+"""Largest Nyström size used when the content above the default cap is narrow-band
+(resolves the kernel to 102.4 Hz for T = 5 s) [-]."""
+
 _KEPT_EIGENVALUES = 40
 _BAND_FRACTION = 1e-4
+_LUMP_VARIANCE_SHARE = 1e-2
+"""Largest share of var[m] the broad-band model of the content above the Nyström band may
+carry when that content is narrow (B_eq·T < :data:`_LUMP_MIN_DOF`) [-]."""
+_LUMP_MIN_DOF = 50.0
+"""Equivalent bandwidth × window above which the broad-band model var = ∫G²df/T of the
+content above the Nyström band is trusted whatever its share (error O(1/(B_eq·T))) [-]."""
 _CONTOUR_STEP = 0.1
 _CONTOUR_NODES = 200
 _BATCH_CHUNK = 32
@@ -100,7 +111,9 @@ def _nystrom(f: np.ndarray, g: np.ndarray, window_s: float,
     low = f <= f_low
     lags = h * np.arange(n_nodes)
     cos = np.cos(2.0 * np.pi * np.outer(f[low], lags))
-    r = (g[..., low] * w[low]) @ cos                         # R_L(kh), (..., n)
+    # R_L(kh), (..., n): einsum, not BLAS matmul, so that the summation order (and the last
+    # digit of a_P95) does not depend on the number of BLAS threads
+    r = np.einsum("...f,fk->...k", g[..., low] * w[low], cos)
     var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
     sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
     m = n_nodes // 2
@@ -109,10 +122,11 @@ def _nystrom(f: np.ndarray, g: np.ndarray, window_s: float,
     hankel_index = (2 * m - 1) - i[:, None] - i[None, :]          # A[:m, m:]·J
     flat = (h * r).reshape(-1, n_nodes)
     lam = np.empty(flat.shape)
-    for start in range(0, flat.shape[0], _BATCH_CHUNK):          # bounded memory per chunk
-        chunk = flat[start : start + _BATCH_CHUNK]
+    step = max(1, _BATCH_CHUNK * 128**2 // m**2)                 # bounded memory per chunk
+    for start in range(0, flat.shape[0], step):
+        chunk = flat[start : start + step]
         toeplitz, hankel = chunk[:, toeplitz_index], chunk[:, hankel_index]
-        lam[start : start + _BATCH_CHUNK] = np.concatenate(
+        lam[start : start + step] = np.concatenate(
             [np.linalg.eigvalsh(toeplitz + hankel), np.linalg.eigvalsh(toeplitz - hankel)],
             axis=-1)
     lam = -np.sort(-np.clip(lam, 0.0, None), axis=-1).reshape(r.shape)
@@ -161,7 +175,21 @@ def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
     The last column is the gamma variable lumping the small eigenvalues and the band above
     the Nyström limit (shape p = μ²/v, scale a = v/μ; the first two cumulants are exact).
     """
-    lam, var_high, sq_high = _nystrom(f, g, window_s, _choose_nodes(f, g, window_s, max_nodes))
+    n_nodes = _choose_nodes(f, g, window_s, max_nodes)
+    lam, var_high, sq_high = _nystrom(f, g, window_s, n_nodes)
+    if not np.all(_lump_trusted(lam, var_high, sq_high, window_s)):
+        # narrow-band content above n/(4T): resolve it with more nodes instead of lumping
+        n_nodes = max(n_nodes, _choose_nodes(f, g, window_s, HARD_MAX_NODES))
+        lam, var_high, sq_high = _nystrom(f, g, window_s, n_nodes)
+        bad = ~_lump_trusted(lam, var_high, sq_high, window_s)
+        if np.any(bad):
+            share = float(np.max(var_high[bad] / (g[bad] @ trapezoid_weights(f))))
+            raise ParameterError(
+                f"EN 12299 a_P95: {share:.3g} of the weighted variance is narrow-band content "
+                f"above {n_nodes / (4.0 * window_s):.4g} Hz, beyond the window-quantile "
+                f"engine ({HARD_MAX_NODES} Nyström nodes for a {window_s:g} s window); "
+                f"expected a band whose upper limit is at most "
+                f"{HARD_MAX_NODES / (4.0 * window_s):.4g} Hz")
     k = min(_KEPT_EIGENVALUES, lam.shape[-1])
     kept, rest = lam[..., :k], lam[..., k:]
     mu = rest.sum(axis=-1) / window_s + var_high
@@ -173,6 +201,24 @@ def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
     a = np.concatenate([2.0 * kept / window_s, scale[..., None]], axis=-1)
     p = np.concatenate([np.full(kept.shape, 0.5), shape[..., None]], axis=-1)
     return a, p, shift
+
+
+def _lump_trusted(lam: np.ndarray, var_high: np.ndarray, sq_high: np.ndarray,
+                  window_s: float) -> np.ndarray:
+    """Whether the broad-band model of the content above the Nyström band can be trusted.
+
+    That content enters m as a gamma term with variance ∫_{f>f_L} G² df / T, the limit for
+    an equivalent bandwidth B_eq = (∫G df)²/∫G² df ≫ 1/T; for B_eq·T ≲ 1 the true variance
+    is ≈ (∫G df)² (a nearly deterministic window RMS) and the model is wrong by the factor
+    1/(B_eq·T). Trusted where B_eq·T >= _LUMP_MIN_DOF or that term carries at most
+    _LUMP_VARIANCE_SHARE of var[m].
+    """
+    lumped = sq_high / window_s
+    resolved = 2.0 * (lam**2).sum(axis=-1) / window_s**2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dof = np.where(sq_high > 0.0, var_high**2 / np.where(sq_high > 0.0, sq_high, 1.0)
+                       * window_s, np.inf)
+    return (dof >= _LUMP_MIN_DOF) | (lumped <= _LUMP_VARIANCE_SHARE * (lumped + resolved))
 
 
 def _cgf(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -189,7 +235,8 @@ def _lugannani_rice_tail(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> np.ndar
     k0, k1, k2 = _cgf(s, a, p)
     w = np.sqrt(np.clip(2.0 * (s * k1 - k0), 0.0, None))
     v = s * np.sqrt(k2)
-    return stats.norm.sf(w) + stats.norm.pdf(w) * (1.0 / v - 1.0 / w)
+    with np.errstate(divide="ignore", invalid="ignore"):   # w = 0 at the mean: not bracketed
+        return stats.norm.sf(w) + stats.norm.pdf(w) * (1.0 / v - 1.0 / w)
 
 
 def quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) -> np.ndarray:
