@@ -84,6 +84,14 @@ def simpson_with_error(y: np.ndarray, frequency_hz: np.ndarray) -> tuple[np.ndar
     return s_h, rel
 
 
+def _non_finite_message(y: np.ndarray, frequency_hz: np.ndarray, cases: np.ndarray) -> str:
+    """Name the first case, quantity and frequency where the integrand is NaN or infinite."""
+    case, quantity, k = (int(i[0]) for i in np.nonzero(~np.isfinite(y)))
+    return (f"integrand = {y[case, quantity, k]!r} at {frequency_hz[k]:.6g} Hz (case "
+            f"{int(cases[case])}, quantity {quantity}): expected a finite value; the response "
+            "or the spectrum overflowed or is undefined there (a singular or extreme vehicle)")
+
+
 def integrate_band(integrand: Integrand, initial_level: np.ndarray,
                    band_hz: tuple[float, float], *, rtol: float, max_level: int,
                    max_elements: int = 6_000_000, on_converged: Hook | None = None,
@@ -113,6 +121,17 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
     Returns
     -------
     BandIntegrals
+
+    Raises
+    ------
+    ParameterError
+        At once, if the integrand holds a NaN or an infinity (no refinement can fix it).
+
+    Notes
+    -----
+    Each pass either finishes a case or raises its level by one, and a case at
+    ``max_level`` always finishes, so the loop ends after at most
+    (max_level − min(initial_level) + 1) passes.
     """
     level = np.asarray(initial_level, dtype=int).copy()
     if level.ndim != 1 or level.size == 0 or level.min() < 2 or max_level < level.max():
@@ -121,6 +140,7 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
     values: np.ndarray | None = None
     rel_error = np.full(n, np.nan)
     n_points = np.zeros(n, dtype=int)
+    finished_mask = np.zeros(n, dtype=bool)
     pending = np.arange(n)
     while pending.size:
         current = int(level[pending].min())
@@ -130,7 +150,12 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
         for start in range(0, batch.size, chunk):
             cases = batch[start:start + chunk]
             y = integrand(current, f, cases)
+            if not np.all(np.isfinite(y)):
+                raise ParameterError(_non_finite_message(y, f, cases))
             s_h, rel = simpson_with_error(y, f)
+            if not np.all(np.isfinite(s_h)):
+                raise ParameterError(f"band integral over {band_hz[0]:g}-{band_hz[1]:g} Hz "
+                                     "overflowed: expected a finite value (an extreme vehicle)")
             worst = rel.max(axis=1)
             done = (worst <= rtol) | (current >= max_level)
             if values is None:
@@ -139,12 +164,13 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
             values[finished] = s_h[done]
             rel_error[finished] = worst[done]
             n_points[finished] = f.size
+            finished_mask[finished] = True
             if on_converged is not None and finished.size:
                 on_converged(finished, f, y[done])
             level[cases[~done]] += 1
             if on_progress is not None:
                 on_progress(int(done.sum()))
-        pending = pending[np.isnan(rel_error[pending])]
+        pending = pending[~finished_mask[pending]]
     assert values is not None
     return BandIntegrals(values=values, rel_error=rel_error, n_points=n_points,
                          converged=rel_error <= rtol)
