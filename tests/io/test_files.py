@@ -210,15 +210,39 @@ def test_write_table_text_is_savetxt_text():
     n = 3 * files._ROWS_PER_BLOCK + 5  # several blocks and a partial one
     columns = [np.arange(n) / 200.0, rng.normal(size=n) * 1e-5, rng.normal(size=n) * 1e3]
     columns[1][:4] = [0.0, -0.0, 1e300, -1e-300]
-    columns[2][:3] = [np.nan, np.inf, -np.inf]
+    # ±inf only where the caller allows it (NaN is always refused: see the test below)
+    columns[2][:3] = [-np.inf, np.inf, -np.inf]
     expected = io.StringIO()
     expected.write("t_s,a_m,b_m\n")
     np.savetxt(expected, np.column_stack(columns), fmt="%.12g", delimiter=",")
     got = io.StringIO()
-    write_table(got, ["t_s", "a_m", "b_m"], columns)
+    write_table(got, ["t_s", "a_m", "b_m"], columns, allow_infinite=["b_m"])
     assert got.getvalue() == expected.getvalue()
     empty = io.StringIO()
     write_table(empty, ["a"], [np.zeros(0)])
     assert empty.getvalue() == "a\n"
     with pytest.raises(ParameterError, match=r"columns must have equal lengths"):
         write_table(io.StringIO(), ["a", "b"], [np.zeros(2), np.zeros(3)])
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_writers_refuse_non_finite_numbers_naming_the_column(tmp_path, value):
+    columns = [np.arange(4.0), np.array([1.0, 2.0, value, 4.0])]
+    got = io.StringIO()
+    with pytest.raises(ParameterError, match=r"^column 'b_m' = .* at index 2: expected finite"):
+        write_table(got, ["t_s", "b_m"], columns)
+    assert got.getvalue() == ""                      # refused before a byte is written
+    path = tmp_path / "out.csv"
+    with pytest.raises(ParameterError, match=r"column 'b_m'"):
+        write_csv(path, ["t_s", "b_m"], columns)
+    assert not path.exists()
+    if np.isnan(value):                              # NaN is refused even where inf is allowed
+        with pytest.raises(ParameterError, match=r"column 'b_m' = nan"):
+            write_table(io.StringIO(), ["t_s", "b_m"], columns, allow_infinite=["b_m"])
+
+
+def test_a_column_not_computed_is_written_as_nan():
+    # a whole column of NaN is a measure not computed (e.g. not requested), not a failure
+    got = io.StringIO()
+    write_table(got, ["a", "b"], [np.arange(2.0), np.full(2, np.nan)])
+    assert got.getvalue() == "a,b\n0,nan\n1,nan\n"

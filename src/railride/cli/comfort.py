@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import click
@@ -10,7 +9,7 @@ import numpy as np
 
 from railride.cli import common
 from railride.comfort import registry
-from railride.frequency.psd import acceleration_psd
+from railride.frequency.psd import INFINITE_AT_0_HZ, acceleration_psd
 from railride.frequency.response import partial_response
 from railride.model.vehicle import SCHEMA
 from railride.pipeline.ride import ride_comfort
@@ -49,7 +48,7 @@ def comfort(vehicle_file: Path | None, speed: str | None, speeds: str | None, tr
                           progress=True)
     data = result.as_dict()
     if as_json:
-        click.echo(json.dumps(data, indent=2))
+        click.echo(common.json_text(data))
         return
     click.echo(f"vehicle {data['vehicle']}, track {data['track']}, band {fmin:g}-{fmax:g} Hz, "
                f"estimated relative error <= {np.max(result.error_estimate):.1g}")
@@ -83,7 +82,8 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     vehicle = common.load(vehicle_file)
     spectra = acceleration_psd(partial_response(vehicle, f).carbody(v), track_spectrum(track))
     table = spectra.to_table()
-    common.write_csv(output, list(table), list(table.values()), overwrite=force)
+    common.write_csv(output, list(table), list(table.values()), overwrite=force,
+                     allow_infinite=INFINITE_AT_0_HZ)
     common.echo_written(output, f"one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} "
                         f"km/h on track {track_spectrum(track).name}")
 

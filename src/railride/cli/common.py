@@ -48,6 +48,7 @@ __all__ = [
     "frequency_grid",
     "grid_options",
     "json_option",
+    "json_text",
     "load",
     "one_line",
     "output_option",
@@ -367,28 +368,52 @@ def template_option(command: F) -> F:
 
 
 def write_csv(output: Path | None, header: Sequence[str], columns: Sequence[np.ndarray], *,
-              overwrite: bool = False) -> None:
+              overwrite: bool = False, allow_infinite: Sequence[str] = ()) -> None:
     """Write columns as :func:`railride.io.files.write_csv` does, or to standard output (None).
 
-    Standard output gets the same bytes as the file would (12 significant digits).
+    Standard output gets the same bytes as the file would (12 significant digits); both
+    refuse a NaN or an infinity outside ``allow_infinite`` before writing anything.
     """
-    import numpy as np
-
     from railride.io import files
 
     if output is not None:
-        files.write_csv(output, header, columns, overwrite=overwrite)
+        files.write_csv(output, header, columns, overwrite=overwrite,
+                        allow_infinite=allow_infinite)
         return
-    import csv
-
-    from railride.errors import ParameterError
-
-    if len({len(c) for c in columns}) != 1 or len(header) != len(columns):
-        raise ParameterError("write_csv: columns must have equal lengths and match the header")
-    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
-    csv.writer(sys.stdout, lineterminator="\n").writerow(header)
-    np.savetxt(sys.stdout, data, fmt="%.12g", delimiter=",")
+    files.write_table(sys.stdout, header, columns, allow_infinite=allow_infinite)
     sys.stdout.flush()
+
+
+def json_text(data: object, *, ensure_ascii: bool = True) -> str:
+    """``data`` as indented JSON, refusing a NaN or an infinity (named by its key path).
+
+    ``ensure_ascii`` is passed to :func:`json.dumps` (its default: non-ASCII escaped).
+
+    Raises
+    ------
+    ParameterError
+        If a float in ``data`` is not finite (``json.dumps`` would write ``NaN``, which is
+        not JSON); ``None`` (JSON null: a measure not computed) is kept.
+    """
+    import json
+    import math
+
+    from railride import validation
+
+    def check(value: object, path: str) -> None:
+        if isinstance(value, float) and not math.isfinite(value):
+            raise validation.error(path or "value", value,
+                                   "a finite number (railride writes no NaN or infinity; "
+                                   "the computation failed for this input)")
+        if isinstance(value, dict):
+            for key, item in value.items():
+                check(item, f"{path}.{key}" if path else str(key))
+        elif isinstance(value, (list, tuple)):
+            for i, item in enumerate(value):
+                check(item, f"{path}[{i}]")
+
+    check(data, "")
+    return json.dumps(data, indent=2, ensure_ascii=ensure_ascii, allow_nan=False)
 
 
 def write_text(output: Path | None, text: str, *, overwrite: bool = False) -> None:

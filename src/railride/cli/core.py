@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import click
@@ -56,8 +55,9 @@ def frf(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray 
 def modes(vehicle_file: Path | None, as_json: bool) -> None:
     """Print the natural frequencies, damping ratios and dominant coordinates."""
     table = modal_analysis(common.load(vehicle_file))
+    text = common.json_text({"modes": [m.as_dict() for m in table]})  # refuses NaN
     if as_json:
-        click.echo(json.dumps({"modes": [m.as_dict() for m in table]}, indent=2))
+        click.echo(text)
         return
     click.echo(f"{'system':<14} {'f [Hz]':>8} {'zeta [-]':>9}  dominant coordinate")
     for m in table:
@@ -96,12 +96,12 @@ def vehicle(vehicle_file: Path | None, template: Path | None, force: bool,
         def entry(row: tuple[str, float, str]) -> dict[str, object]:
             return {"symbol": row[0], "value": float(row[1]), "unit": row[2]}
 
-        click.echo(json.dumps({
+        click.echo(common.json_text({
             "vehicle": v.name,
             "parameters": {section: {key: entry(row) for key, row in rows.items()}
                            for section, rows in parameters.items()},
             "derived": {key: entry(row) for key, row in derived.items()},
-        }, indent=2, ensure_ascii=False))
+        }, ensure_ascii=False))
         return
     click.echo(f"vehicle: {v.name}")
     for section, rows in parameters.items():

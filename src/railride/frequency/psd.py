@@ -29,8 +29,14 @@ from railride.frequency.response import CarbodyResponse
 from railride.io.files import write_csv
 from railride.track.spectra import TrackSpectrum, spatial_to_temporal_psd
 
-__all__ = ["ResponseSpectra", "acceleration_psd", "one_sided_per_hz", "reference_points",
-           "track_temporal_psd", "track_wavenumber_warning"]
+__all__ = ["INFINITE_AT_0_HZ", "ResponseSpectra", "acceleration_psd", "one_sided_per_hz",
+           "reference_points", "track_temporal_psd", "track_wavenumber_warning"]
+
+
+INFINITE_AT_0_HZ: tuple[str, ...] = ("track_psd_m2_per_hz",)
+"""Columns of :meth:`ResponseSpectra.to_table` that may be +inf, at 0 Hz only: the temporal
+PSD of a track spectrum that diverges at Ω = 0 (FRA: S ∝ Ω⁻²). :func:`acceleration_psd`
+refuses any other non-finite value."""
 
 
 def one_sided_per_hz(psd_rad_s: ArrayLike) -> np.ndarray:
@@ -173,7 +179,8 @@ class ResponseSpectra:
             Replace an existing file.
         """
         table = self.to_table()
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
+        write_csv(path, list(table), list(table.values()), overwrite=overwrite,
+                  allow_infinite=INFINITE_AT_0_HZ)
 
 
 def reference_points(response: CarbodyResponse, x_m: ArrayLike = ()
@@ -203,6 +210,13 @@ def acceleration_psd(response: CarbodyResponse, track: TrackSpectrum,
     Returns
     -------
     ResponseSpectra
+
+    Raises
+    ------
+    ParameterError
+        If a PSD is NaN or infinite (the track PSD at f > 0, any acceleration PSD): the
+        response or the spectrum overflowed, e.g. for a speed so low that ω/V overflows or a
+        singular vehicle; only the track PSD at 0 Hz may be +inf (:data:`INFINITE_AT_0_HZ`).
     """
     x, names = reference_points(response, x_m)
     f = response.frequency_hz
@@ -213,6 +227,28 @@ def acceleration_psd(response: CarbodyResponse, track: TrackSpectrum,
     omega4 = (2 * np.pi * f) ** 4
     with np.errstate(invalid="ignore"):
         acc = np.where(omega4 > 0, omega4 * disp, 0.0)  # ω⁴G → 0 at ω = 0 for S = O(Ω⁻²)
+    _check_finite(f, response.speed_m_s, g, acc, names)
     return ResponseSpectra(frequency_hz=f, speed_m_s=response.speed_m_s, x_m=x,
                            point_names=names, track_psd_m2_hz=g,
                            displacement_psd_m2_hz=disp, acceleration_psd_m2_s4_hz=acc)
+
+
+def _check_finite(f: np.ndarray, speed_m_s: np.ndarray, g: np.ndarray, acc: np.ndarray,
+                  names: tuple[str, ...]) -> None:
+    """Refuse a non-finite PSD, naming where it arose (see :func:`acceleration_psd`)."""
+    bad_track = ~np.isfinite(g) & (f > 0)
+    bad_acc = ~np.isfinite(acc)
+    if not (np.any(bad_track) or np.any(bad_acc)):
+        return
+    speeds = np.atleast_1d(speed_m_s)
+    if np.any(bad_track):
+        *lead, k = (int(i[0]) for i in np.nonzero(bad_track))
+        what, value = "track PSD", g[(*lead, k)]
+    else:
+        point, *lead, k = (int(i[0]) for i in np.nonzero(bad_acc))
+        what, value = f"acceleration PSD at {names[point]}", acc[(point, *lead, k)]
+    v = float(speeds[lead[0]] if lead else speeds[0])
+    raise ParameterError(
+        f"{what} = {float(value)!r} at {f[k]:.6g} Hz and speed {v:.6g} m/s: expected a finite "
+        "value; the computation overflowed or the response is undefined there (an extreme "
+        "speed or a singular vehicle)")

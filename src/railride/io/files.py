@@ -14,7 +14,12 @@ Every writer in railride goes through :func:`safe_output`. It
 * names the user's path, never the temporary one, in its errors.
 
 :func:`write_csv` and :func:`write_table` write equal-length columns with a one-line
-header, numbers as ``%.12g``.
+header, numbers as ``%.12g``, and refuse a NaN or an infinity (naming the column and row)
+before anything is written: a non-finite number in a result is a failed computation, never
+data. Two exceptions: a column that is NaN in every row is a measure that was not computed
+(e.g. not requested, or an axis the record lacks) and is written as ``nan`` as before; and a
+column the caller names in ``allow_infinite`` may hold ±inf (the PSD of a track spectrum
+that diverges at 0 Hz, S ∝ Ω⁻², is +inf there by definition).
 """
 
 from __future__ import annotations
@@ -27,13 +32,14 @@ import signal
 import stat
 import tempfile
 import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Collection, Iterator, Sequence
 from pathlib import Path
 from types import FrameType
 from typing import IO, Any
 
 import numpy as np
 
+from railride import validation
 from railride.errors import ParameterError
 
 __all__ = ["CSV_NUMBER_FORMAT", "safe_output", "write_csv", "write_table"]
@@ -213,14 +219,30 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
             raise
 
 
-def _as_data(header: Sequence[str], columns: Sequence[np.ndarray]) -> np.ndarray:
+def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
+             allow_infinite: Collection[str] = ()) -> np.ndarray:
     n = {len(c) for c in columns}
     if len(n) != 1 or len(header) != len(columns):
         raise ParameterError("write_csv: columns must have equal lengths and match the header")
-    return np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    bad = ~np.isfinite(data)
+    if np.any(bad):
+        allowed = np.array([name in allow_infinite for name in header])
+        nan = np.isnan(data)
+        not_computed = np.all(nan, axis=0)           # a whole column of NaN: not computed
+        bad &= (nan & ~not_computed[None, :]) | (~nan & ~allowed[None, :])
+    if np.any(bad):
+        row, col = (int(i[0]) for i in np.nonzero(bad.T)[::-1])
+        raise validation.error(
+            f"column {header[col]!r}", float(data[row, col]),
+            "finite numbers (railride writes no NaN or infinity; the computation failed "
+            "there, e.g. a singular or overflowing solve for an extreme input)",
+            index=(row,))
+    return data
 
 
-def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.ndarray]) -> None:
+def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.ndarray], *,
+                allow_infinite: Collection[str] = ()) -> None:
     """Write equal-length columns as CSV text to an open stream (e.g. ``sys.stdout``).
 
     The same text as :func:`numpy.savetxt` with ``fmt="%.12g"`` after a header line, in
@@ -234,13 +256,17 @@ def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.nda
         Column names, written as one CSV line.
     columns : sequence of array_like
         One 1-D array per name, of equal lengths.
+    allow_infinite : collection of str, optional
+        Columns where ±inf (never NaN) is a legitimate value and is written as ``inf``.
 
     Raises
     ------
     ParameterError
-        If the columns do not match the header or differ in length.
+        If the columns do not match the header or differ in length, or hold a NaN (in a
+        column not NaN throughout) or an infinity (outside ``allow_infinite``); nothing is
+        written then.
     """
-    _write_rows(handle, header, _as_data(header, columns))
+    _write_rows(handle, header, _as_data(header, columns, allow_infinite))
 
 
 def _write_rows(handle: IO[str], header: Sequence[str], data: np.ndarray) -> None:
@@ -252,7 +278,8 @@ def _write_rows(handle: IO[str], header: Sequence[str], data: np.ndarray) -> Non
 
 
 def write_csv(path: str | os.PathLike[str], header: Sequence[str],
-              columns: Sequence[np.ndarray], *, overwrite: bool = False) -> None:
+              columns: Sequence[np.ndarray], *, overwrite: bool = False,
+              allow_infinite: Collection[str] = ()) -> None:
     """Write equal-length columns to a CSV file with a one-line header.
 
     Numbers are written with 12 significant digits (``%.12g``); the file is written
@@ -268,7 +295,14 @@ def write_csv(path: str | os.PathLike[str], header: Sequence[str],
         One 1-D array per name, of equal lengths.
     overwrite : bool, optional
         Allow replacing an existing regular file.
+    allow_infinite : collection of str, optional
+        As in :func:`write_table`.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`write_table`, before the file is created.
     """
-    data = _as_data(header, columns)  # checked before the file is created
+    data = _as_data(header, columns, allow_infinite)  # checked before the file is created
     with safe_output(path, overwrite=overwrite) as handle:
         _write_rows(handle, header, data)

@@ -289,8 +289,10 @@ def _check_rtol(rtol: float) -> float:
 def _initial_level(band: tuple[float, float], speed: np.ndarray, spread_m: float) -> np.ndarray:
     """Smallest k with 2ᵏ + 1 points giving POINTS_PER_PERIOD points per |Hf|² period."""
     period_hz = speed / (2 * spread_m)
-    need = POINTS_PER_PERIOD * (band[1] - band[0]) / period_hz
-    need = np.maximum(need, MIN_POINTS - 1)
+    with np.errstate(divide="ignore", over="ignore"):
+        need = POINTS_PER_PERIOD * (band[1] - band[0]) / period_hz
+    # bounded (a speed near 0 needs an unbounded grid; max_points caps it later)
+    need = np.clip(np.nan_to_num(need, nan=2.0**62, posinf=2.0**62), MIN_POINTS - 1, 2.0**62)
     return np.ceil(np.log2(need)).astype(int)
 
 
@@ -301,19 +303,30 @@ def _interleave(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def _solve(model: VehicleModel, frequency_hz: np.ndarray) -> PartialResponse:
+    """:func:`partial_response`, with a singular system reported as a ParameterError."""
+    try:
+        return partial_response(model, frequency_hz)
+    except np.linalg.LinAlgError as exc:
+        raise ParameterError(
+            f"vehicle {model.vehicle.name!r}: the equations of motion are singular ({exc}) "
+            f"between {frequency_hz[0]:.6g} and {frequency_hz[-1]:.6g} Hz; expected "
+            "stiffnesses, masses and dampings of comparable orders of magnitude") from None
+
+
 class _NestedGrid:
     """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only."""
 
     def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
         self.model = model
         self.level = level
-        self.partial = partial_response(model, integration.grid(band, level))
+        self.partial = _solve(model, integration.grid(band, level))
 
     def at_level(self, level: int) -> PartialResponse:
         """Hp± on the grid of ``level`` (solving only the frequencies not seen before)."""
         while self.level < level:
             f = self.partial.frequency_hz
-            mid = partial_response(self.model, 0.5 * (f[1:] + f[:-1]))
+            mid = _solve(self.model, 0.5 * (f[1:] + f[:-1]))
             self.partial = PartialResponse(
                 model=self.model, frequency_hz=_interleave(f, mid.frequency_hz),
                 sym=_interleave(self.partial.sym, mid.sym),
@@ -323,6 +336,19 @@ class _NestedGrid:
         p = self.partial
         return PartialResponse(model=self.model, frequency_hz=p.frequency_hz[::stride],
                                sym=p.sym[::stride], anti=p.anti[::stride])
+
+
+def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
+                  names: Sequence[str]) -> None:
+    """Refuse a computed measure that is NaN or infinite (a failed computation, not a value)."""
+    for name, v in values.items():
+        bad = ~np.isfinite(v)
+        if np.any(bad):
+            i, j = (int(k[0]) for k in np.nonzero(bad))
+            raise ParameterError(
+                f"{name} = {float(v[i, j])!r} at {speeds[i] * 3.6:.6g} km/h, point "
+                f"{names[j]}: expected a finite value; the computation overflowed or lost "
+                "all accuracy for this vehicle and speed")
 
 
 def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
@@ -356,6 +382,13 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     Returns
     -------
     RideComfort
+
+    Raises
+    ------
+    ParameterError
+        For invalid arguments, and when the computation fails instead of returning a
+        non-finite number: a singular system, a PSD or integral that overflows, a measure
+        that comes out NaN or infinite.
     """
     model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
     spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
@@ -428,6 +461,7 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
             values[m.name] = p95[m.name]
         else:
             values[m.name] = m.formula(*(values[src] for src in m.sources))
+    _check_finite(values, speeds, names)
     nan = np.full((speeds.size, npts), np.nan)
     return RideComfort(
         vehicle_name=vehicle_.name, track_name=spectrum.name, band_hz=band,
