@@ -18,6 +18,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.linalg import solve_continuous_lyapunov
 
+from railride.errors import ParameterError
 from railride.frequency.quadrature import grid, integrate_band
 from railride.track.registry import track_spectrum
 
@@ -91,3 +92,35 @@ def test_grid_levels_are_nested():
     coarse, fine = grid((0.0, 20.0), 4), grid((0.0, 20.0), 5)
     assert_allclose(fine[::2], coarse, rtol=0, atol=0)
     assert coarse.size == 17
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_non_finite_integrand_raises_at_once(bad):
+    # issue 10: a NaN integrand looped forever at max_level (rel_error NaN read as pending)
+    calls = []
+
+    def integrand(level, f, idx):
+        calls.append(level)
+        y = np.ones((idx.size, 1, f.size))
+        y[:, :, f.size // 2] = bad
+        return y
+
+    with pytest.raises(ParameterError, match=r"^integrand = (nan|inf) at 0\.5 Hz .*expected a "
+                                             r"finite value"):
+        integrate_band(integrand, np.array([3, 3]), (0.0, 1.0), rtol=1e-6, max_level=10)
+    assert calls == [3]
+
+
+def test_refinement_is_bounded_by_max_level():
+    # an integrand that never converges (new oscillation on every grid) stops at max_level
+    calls = []
+
+    def integrand(level, f, idx):
+        calls.append(level)
+        return np.stack([[np.cos(2**level * np.pi * f)] for _ in idx])
+
+    out = integrate_band(integrand, np.array([2, 4]), (0.0, 1.0), rtol=1e-12, max_level=8)
+    assert max(calls) == 8
+    assert len(calls) <= 8 - 2 + 1
+    assert not np.any(out.converged)
+    assert np.all(np.isfinite(out.values))

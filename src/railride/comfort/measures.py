@@ -258,7 +258,15 @@ def window_rms_p95(frequency_hz: ArrayLike, psd: ArrayLike, weighting: Weighting
         Probability of the quantile [-]; 0.95 in EN 12299.
     max_nodes : int, optional
         Cap on the Nyström size (the cost grows as its cube); 256 resolves the kernel up
-        to 12.8 Hz exactly, content above is treated as broad band [-].
+        to 12.8 Hz exactly, content above is treated as broad band where that is right
+        and resolved with up to :data:`railride.comfort.window_quantile.HARD_MAX_NODES`
+        nodes where it is narrow (a band narrower than about 10/T) [-].
+
+    Raises
+    ------
+    ParameterError
+        For narrow-band content above HARD_MAX_NODES/(4T) (102.4 Hz for 5 s), which the
+        engine cannot resolve.
 
     Returns
     -------

@@ -18,7 +18,11 @@ m = (1/T)∫₀^T y² dt = Σₖ (λₖ/T) ξₖ², ξₖ iid N(0, 1), with λ�
 covariance operator on [0, T]; the EN 12299 a_P95 is sqrt(q₀.₉₅(m)). The eigenvalues come
 from a Nyström discretisation (two half-size symmetric problems, by centrosymmetry) of
 the part of G below n/(4T); the largest 40 are kept and the rest, with any content above
-the Nyström band, lumped into one moment-matched gamma term; the quantile of the sum is
+the Nyström band, lumped into one moment-matched gamma term (that content's variance is
+taken as broad band, ∫G²df/T; where it is narrow, B_eq·T < 50, and matters, more than 1 %
+of var[m], the Nyström size grows instead, up to :data:`HARD_MAX_NODES`, and beyond that
+the band is refused: a band much narrower than 1/T has a nearly deterministic window RMS
+that the broad-band formula overstates by 1/(B_eq·T), issue 10); the quantile of the sum is
 started by a Lugannani-Rice saddle-point solve [6] and refined by Newton steps on the
 exact inversion integral [7] along a parabola through the saddle point. The derivation
 and the numerics are in docs/theory.md (section 9, "EN 12299 a_P95 from a PSD"); the

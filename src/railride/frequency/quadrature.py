@@ -87,7 +87,7 @@ def simpson_with_error(y: np.ndarray, frequency_hz: np.ndarray) -> tuple[np.ndar
 def _non_finite_message(y: np.ndarray, frequency_hz: np.ndarray, cases: np.ndarray) -> str:
     """Name the first case, quantity and frequency where the integrand is NaN or infinite."""
     case, quantity, k = (int(i[0]) for i in np.nonzero(~np.isfinite(y)))
-    return (f"integrand = {y[case, quantity, k]!r} at {frequency_hz[k]:.6g} Hz (case "
+    return (f"integrand = {float(y[case, quantity, k])!r} at {frequency_hz[k]:.6g} Hz (case "
             f"{int(cases[case])}, quantity {quantity}): expected a finite value; the response "
             "or the spectrum overflowed or is undefined there (a singular or extreme vehicle)")
 
