@@ -35,6 +35,7 @@ def relative_error(a, b):
     return np.max(np.abs(a - b) / np.abs(b).max(axis=-1, keepdims=True))
 
 
+@pytest.mark.filterwarnings("ignore::railride.errors.PlausibilityWarning")  # f2 = 10 kHz
 def test_rigid_carbody_with_equipment_is_the_two_dof_absorber(coach):
     # A stiff beam (f2 = 10 kHz): the bending coordinates are O((f/f2)²) = 4e-6 of the rigid
     # motion at 20 Hz, so the bounce equation is m_c z̈c + 4s_z(zc − zb⁺) + s_e(zc − z_e) = 0
