@@ -74,8 +74,6 @@ def test_frequency_grid_is_one_line_or_a_finite_table(fmin, fmax, n, command):
     check_outcome(outcome, output_format="csv")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: NaN written with exit 0 (frf/psd at "
-                   "--fmax 1e300), being fixed on branch numerics")
 @settings(max_examples=budget(10))
 @given(fmax=st.sampled_from([1e300, 1e200, 1e155, 1e308]),
        command=st.sampled_from(["frf", "psd"]))
@@ -106,8 +104,6 @@ def test_comfort_on_wide_bands_is_plausible(fmin, width, speed):
     check_outcome(outcome, output_format="json")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: the EN 12299 estimate on a narrow band "
-                   "(a_ZP95 3560 m/s² on 19.99-20 Hz), being fixed on branch numerics")
 @settings(max_examples=budget(15))
 @given(fmax=st.floats(min_value=2.0, max_value=20.0),
        width=st.sampled_from([1e-2, 1e-3, 1e-5, 1e-7]))

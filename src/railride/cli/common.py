@@ -41,6 +41,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_TRACK",
     "MAX_FREQUENCIES",
+    "MAX_FREQUENCY_HZ",
     "MAX_SPEEDS",
     "MAX_TABLE_ROWS",
     "MAX_VALUES",
@@ -340,6 +341,12 @@ def parse_values(text: str, name: str = "--values") -> list[str]:
 
 # --- frequencies [Hz] ---------------------------------------------------------------------
 
+MAX_FREQUENCY_HZ = 1000.0
+"""Highest --fmax of a grid the command line builds [Hz]: ride comfort ends at 80 Hz
+(EN 12299 band limiting), and far above it the model's rigid contact and bogie frames do not
+hold; beyond 1 kHz only overflow is left to compute."""
+
+
 def frequency_band(fmin: float, fmax: float) -> tuple[float, float]:
     """Check --fmin/--fmax [Hz] of a grid the command line builds itself."""
     if not (math.isfinite(fmin) and fmin >= 0):
@@ -347,6 +354,11 @@ def frequency_band(fmin: float, fmax: float) -> tuple[float, float]:
     if not math.isfinite(fmax) or fmax <= fmin:
         raise click.BadParameter(f"{fmax:g} Hz: expected a value greater than --fmin "
                                  f"({fmin:g} Hz)", param_hint="'--fmax'")
+    if fmax > MAX_FREQUENCY_HZ:
+        raise click.BadParameter(
+            f"{fmax:g} Hz: expected at most {MAX_FREQUENCY_HZ:g} Hz (the model is a "
+            "low-frequency ride model: rigid wheel-rail contact and rigid bogie frames)",
+            param_hint="'--fmax'")
     return fmin, fmax
 
 
