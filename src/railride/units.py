@@ -127,6 +127,8 @@ class _UnitParser:
         self.tokens = tokens
         self.pos = 0
         self.ureg = unit_registry()
+        self.names: set[str] = set()
+        self.ratio: str | None = None
 
     def peek(self) -> tuple[str, str] | None:
         return self.tokens[self.pos] if self.pos < len(self.tokens) else None
@@ -165,10 +167,19 @@ class _UnitParser:
                 raise _UnitSyntaxError("a '(' is not closed")
             self.pos += 1
         elif token[0] == "name":
+            if token[1] in self.names:  # "2 % %" would be 2 %² = 0.0002: surely a slip
+                raise _UnitSyntaxError(f"unit {token[1]!r} is written twice; write a power "
+                                       f"({token[1]}^2) or the unit once")
+            self.names.add(token[1])
             try:
                 unit = self.ureg.Unit(token[1])
             except (pint.UndefinedUnitError, AttributeError, ValueError, TypeError):
                 raise _UnitSyntaxError(f"{token[1]!r} is not a unit pint knows") from None
+            if unit.dimensionless and _angle_power(unit) == 0:  # %, percent, ppm, …
+                if self.ratio is not None:
+                    raise _UnitSyntaxError(f"two ratio units ({self.ratio!r}, {token[1]!r}); "
+                                           "give one")
+                self.ratio = token[1]
         elif token[0] == "power":
             raise _UnitSyntaxError(f"a power (^{token[1]}) must follow a unit name; "
                                    "arithmetic is not read")

@@ -191,10 +191,6 @@ _CREATE_RACE = textwrap.dedent("""
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
-@pytest.mark.xfail(strict=True, reason="issue 10: SIGTERM leaves a .part file when it lands "
-                   "on another thread while the part file is created (SIGTERM is blocked in "
-                   "the main thread only); in railride.io.files, no branch named for it in "
-                   "the fuzz brief")
 def test_sigterm_as_the_part_file_is_created_leaves_nothing(tmp_path):
     out = tmp_path / "out.csv"
     env = dict(os.environ, PYTHONPATH=SRC)

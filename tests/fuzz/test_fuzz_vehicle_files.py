@@ -260,9 +260,6 @@ def test_a_utf8_bom_is_read(tmp_path):
     assert outcome.status == 0, outcome.describe()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: unit strings as expressions: a repeated "
-                   "dimensionless unit '2 % %' is read as 0.0002; no branch named for it in the "
-                   "fuzz brief")
 @pytest.mark.parametrize("text", ["2 % %", "2 percent percent", "2 % percent"])
 def test_a_repeated_dimensionless_unit_is_refused_or_read_right(tmp_path, text):
     path = vehicle_file(tmp_path, "first_bending_damping_ratio = 0.02",

@@ -62,11 +62,34 @@ _WRITE_ERRNOS = frozenset(getattr(errno, name) for name in
 
 _sigterm_lock = threading.Lock()
 _sigterm_users = 0
+_creating = False
+"""True while a part file is being created: a SIGTERM then waits until its name is known."""
+_pending = False
+"""A SIGTERM arrived while a part file was being created."""
 
 
 def _raise_system_exit(signum: int, frame: FrameType | None) -> None:  # noqa: ARG001 (signal API)
-    """SIGTERM handler while a part file is open: unwind, so that it is removed."""
+    """SIGTERM handler while a part file is open: unwind, so that it is removed.
+
+    Blocking SIGTERM in the main thread is not enough while the file is created: the
+    kernel may deliver it to another thread (a BLAS worker), and Python then runs this
+    handler in the main thread inside ``mkstemp``, before the file's name is known. Such a
+    signal is noted and raised as soon as the name is known (:func:`_raise_pending`).
+    """
+    global _pending
+    if _creating:
+        _pending = True
+        return
     raise SystemExit(_SIGTERM_EXIT_STATUS)
+
+
+def _raise_pending() -> None:
+    """End the creation window; raise a SIGTERM that arrived during it."""
+    global _creating, _pending
+    _creating = False
+    if _pending:
+        _pending = False
+        raise SystemExit(_SIGTERM_EXIT_STATUS)
 
 
 @contextlib.contextmanager
@@ -105,10 +128,13 @@ def _sigterm_deferred() -> Iterator[None]:
     if block is None or threading.current_thread() is not threading.main_thread():
         yield
         return
+    global _creating
     previous = block(signal.SIG_BLOCK, {signal.SIGTERM})
+    _creating = True
     try:
         yield
     finally:
+        _creating = False
         block(signal.SIG_SETMASK, previous)
 
 
@@ -199,6 +225,7 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
             with _sigterm_deferred():
                 fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part",
                                            dir=folder)
+                _raise_pending()  # tmp is known: a SIGTERM noted meanwhile unwinds now
             with (os.fdopen(fd, mode) if binary
                   else os.fdopen(fd, mode, newline="", encoding="utf-8")) as handle:
                 yield handle
