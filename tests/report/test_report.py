@@ -69,7 +69,7 @@ def test_every_image_is_embedded_and_every_figure_has_its_files(written):
     folder = written.path_index.parent
     tags = parse(written.path_index)
     images = [attrs for tag, attrs in tags if tag == "img"]
-    assert len(images) == len(written.figures) == 6
+    assert len(images) == len(written.figures) == 7  # issue 9 added mode_contributions
     for attrs, fig in zip(images, written.figures, strict=True):
         prefix = "data:image/png;base64,"
         assert attrs["src"].startswith(prefix)

@@ -59,7 +59,7 @@ def test_report_renders_from_disk_in_chromium(tmp_path, browser):
     images = browser.execute_script(
         "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, "
         "i.naturalHeight, i.src.slice(0, 22)]);")
-    assert len(images) == len(result.figures) == 6
+    assert len(images) == len(result.figures) == 7  # issue 9 added mode_contributions
     for complete, width, height, src in images:
         assert complete and width > 0 and height > 0
         assert src == "data:image/png;base64,"

@@ -46,7 +46,14 @@ from railride.model.vehicle import Vehicle
 from railride.pipeline.ride import RideComfort, ride_comfort
 from railride.report import folder as report_folder
 from railride.report import html, plotting
-from railride.report.figures import FIGURES, FigureData, FigureInputs, compute_figures, render
+from railride.report.figures import (
+    FIGURES,
+    FigureData,
+    FigureInputs,
+    compute_figures,
+    render,
+    skipped_figures,
+)
 from railride.report.folder import MARKER_NAME
 from railride.report.tables import comfort_table, mode_table, vehicle_rows, vehicle_table
 from railride.track.registry import track_spectrum
@@ -152,6 +159,9 @@ class Report:
         Warnings raised while computing, shown at the top of the page [-].
     elapsed_s : float
         Time taken to compute [s].
+    skipped : tuple of (str, str, str)
+        (name, title, reason) of each figure of the registry that does not apply to the
+        vehicle (e.g. the partial responses of eqs 49–60 for an asymmetric vehicle) [-].
     """
 
     vehicle: Vehicle
@@ -164,6 +174,7 @@ class Report:
     figures: tuple[FigureData, ...]
     notes: tuple[str, ...]
     elapsed_s: float
+    skipped: tuple[tuple[str, str, str], ...] = ()
 
     def file_names(self) -> frozenset[str]:
         """Names of every file :meth:`files` gives (without the folder's marker)."""
@@ -342,7 +353,9 @@ def compute_report(vehicle: Vehicle, *,
                   vehicle_rows=tuple(vehicle_rows(vehicle)),
                   limits=long_wave_limits(vehicle, detail), low_frequency_hz=LOW_FREQUENCY_HZ,
                   figures=compute_figures(inputs), notes=tuple(str(w.message) for w in caught),
-                  elapsed_s=time.perf_counter() - start)
+                  elapsed_s=time.perf_counter() - start,
+                  skipped=tuple((spec.name, spec.title, reason)
+                                for spec, reason in skipped_figures(inputs.partial.model)))
 
 
 def write_report(vehicle: Vehicle, out_dir: str | Path, *,

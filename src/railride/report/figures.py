@@ -24,8 +24,10 @@ from matplotlib.figure import Figure
 from railride.frequency.geometric_filter import GeometricFilter, geometric_filter
 from railride.frequency.psd import ResponseSpectra, acceleration_psd, reference_points
 from railride.frequency.response import CarbodyResponse, PartialResponse
+from railride.model.assembly import VehicleModel
 from railride.pipeline.ride import RideComfort
 from railride.report import plotting
+from railride.report.contributions import ModeContributions, mode_contributions
 from railride.report.tables import Table
 from railride.track.spectra import TrackSpectrum
 from railride.units import m_s_to_kmh
@@ -39,6 +41,7 @@ __all__ = [
     "FigureSpec",
     "compute_figures",
     "render",
+    "skipped_figures",
 ]
 
 PNG_DPI = 110
@@ -92,6 +95,9 @@ class FigureSpec:
         ``table(result)``: the CSV table behind the figure [-].
     draw : callable
         ``draw(result, inputs)``: the matplotlib Figure [-].
+    skip : callable, optional
+        ``skip(model)``: why the figure does not apply to the assembled vehicle, or None
+        when it does (the default: it applies to every vehicle) [-].
     """
 
     name: str
@@ -100,6 +106,11 @@ class FigureSpec:
     compute: Callable[[FigureInputs], Any]
     table: Callable[[Any], Table]
     draw: Callable[[Any, FigureInputs], Figure]
+    skip: Callable[[VehicleModel], str | None] | None = None
+
+    def reason_skipped(self, model: VehicleModel) -> str | None:
+        """Why this figure is left out of the report of ``model``, or None [-]."""
+        return None if self.skip is None else self.skip(model)
 
 
 @dataclass(frozen=True)
@@ -202,6 +213,33 @@ def _draw_psd(spectra: ResponseSpectra, inputs: FigureInputs) -> Figure:
     return fig
 
 
+def _contributions(inputs: FigureInputs) -> ModeContributions:
+    return mode_contributions(inputs.partial.carbody(inputs.detail_speed_m_s), inputs.spectrum)
+
+
+def _contributions_table(c: ModeContributions) -> Table:
+    unit = "[(m s^-2)^2/Hz]"
+    header, columns = ["frequency [Hz]"], [c.frequency_hz]
+    sums = c.sum_of_terms_m2_s4_hz
+    for j, point in enumerate(c.point_names):
+        header += [f"{point}_{key} {unit}" for key in c.keys]
+        columns += list(c.terms_m2_s4_hz[:, j])
+        header += [f"{point}_total {unit}", f"{point}_sum_of_terms {unit}"]
+        columns += [c.total_m2_s4_hz[j], sums[j]]
+    return Table(tuple(header), tuple(columns))
+
+
+def _skip_unless_symmetric(model: VehicleModel) -> str | None:
+    """The partial responses above bogie 2 are those above bogie 1 only by symmetry."""
+    if model.route in ("decoupled", "split"):
+        return None
+    return (f"vehicle {model.vehicle.name!r} is not symmetric about the carbody centre, so "
+            "the partial responses above the two bogies differ and the forms of eqs 49–60 "
+            "(one curve for both bogies, ± for the antisymmetric part) do not hold; the "
+            "response functions, acceleration PSD and mode contributions of this report are "
+            "computed from the whole coupled model")
+
+
 def _speed_table(fields: tuple[tuple[str, str, str], ...]) -> Callable[[RideComfort], Table]:
     def table(result: RideComfort) -> Table:
         header = ["speed [km/h]", "speed [m/s]"]
@@ -233,7 +271,8 @@ FIGURES: tuple[FigureSpec, ...] = (
         "excitation mode η1,2± (independent of speed), on logarithmic axes. Resonances: body "
         "bounce and pitch near 1 Hz, bending, bogie bounce and pitch higher up.",
         lambda inputs: inputs.partial, _partial_table,
-        lambda partial, _: _figure_of(plotting.plot_partial_responses(partial))),
+        lambda partial, _: _figure_of(plotting.plot_partial_responses(partial)),
+        _skip_unless_symmetric),
     FigureSpec(
         "response_functions", "Carbody response functions (eqs 47, 51)",
         "Carbody displacement per unit irregularity amplitude at the centre and above the "
@@ -249,6 +288,17 @@ FIGURES: tuple[FigureSpec, ...] = (
         lambda inputs: acceleration_psd(inputs.partial.carbody(inputs.detail_speed_m_s),
                                         inputs.spectrum),
         _psd_table, _draw_psd),
+    FigureSpec(
+        "mode_contributions", "Contribution of each carbody coordinate to the acceleration PSD",
+        "Acceleration PSD at {detail:g} km/h at the three points, split by carbody "
+        "coordinate: for each of rigid bounce, pitch and every flexible mode, ω⁴|hₖ(x)|²·G, "
+        "the PSD its term hₖ(x) of the response function Hc(x) = Σₖ hₖ(x) (eq 46) would give "
+        "alone. Black: the total PSD of eq 67; dashed grey: the sum of the terms. The two "
+        "differ by the cross terms 2ω⁴Re(hₖh̄ₗ)·G, which may have either sign, so the terms "
+        "are not a partition of the total. Bogie and equipment coordinates move the carbody "
+        "only through the suspension and have no term of their own.",
+        _contributions, _contributions_table,
+        lambda result, _: plotting.plot_mode_contributions(result)),
     FigureSpec(
         "comfort_vs_speed", "RMS acceleration and N_MV against speed (eqs 68–72, EN 12299)",
         "Top: RMS vertical acceleration (eq 68). Bottom: mean comfort index N_MV by the "
@@ -280,13 +330,37 @@ def compute_figures(inputs: FigureInputs) -> tuple[FigureData, ...]:
     Returns
     -------
     tuple of FigureData
-        In the order of :data:`FIGURES`.
+        In the order of :data:`FIGURES`, without those that do not apply to the vehicle
+        (:func:`skipped_figures`).
     """
     speeds = ", ".join(f"{m_s_to_kmh(float(v)):g}" for v in inputs.response_speeds_m_s)
     figures = []
     for spec in FIGURES:
+        if spec.reason_skipped(inputs.partial.model) is not None:
+            continue
         result = spec.compute(inputs)
         caption = spec.caption.format(detail=m_s_to_kmh(inputs.detail_speed_m_s),
                                       speeds=speeds + " km/h")
         figures.append(FigureData(spec, result, spec.table(result), caption, inputs))
     return tuple(figures)
+
+
+def skipped_figures(model: VehicleModel) -> tuple[tuple[FigureSpec, str], ...]:
+    """The figures of :data:`FIGURES` that do not apply to ``model``, each with the reason.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The assembled vehicle [-].
+
+    Returns
+    -------
+    tuple of (FigureSpec, str)
+        In report order [-].
+    """
+    out = []
+    for spec in FIGURES:
+        reason = spec.reason_skipped(model)
+        if reason is not None:
+            out.append((spec, reason))
+    return tuple(out)

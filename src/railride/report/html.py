@@ -24,8 +24,15 @@ from railride.comfort.measures import comfort_verdict
 from railride.model.assembly import derived_parameters
 from railride.model.vehicle import SCHEMA
 from railride.pipeline.ride import RideComfort
+from railride.report.figures import FIGURES
 from railride.report.plotting import POINT_LABELS
-from railride.report.tables import MODE_HEADER, comfort_page_table, mode_rows, significant
+from railride.report.tables import (
+    MODE_HEADER,
+    comfort_page_table,
+    general_rows,
+    mode_rows,
+    significant,
+)
 from railride.units import m_s_to_kmh
 
 if TYPE_CHECKING:
@@ -127,6 +134,7 @@ def page(report: Report, images: Mapping[str, bytes]) -> str:
     descriptions = {(sec, spec.key): spec.description
                     for sec, specs in SCHEMA.items() for spec in specs}
     descriptions.update({("derived", p.key): p.meaning for p in derived_parameters(vehicle)})
+    descriptions.update({(row[0], row[1]): row[5] for row in general_rows(vehicle)})
 
     def parameter_table(derived: bool) -> str:
         return _table(("section", "key", "symbol", "value", "unit", "meaning"),
@@ -141,6 +149,21 @@ def page(report: Report, images: Mapping[str, bytes]) -> str:
                          for s, a, b, c, d, o in mode_rows(report.modes)],
                         (False, True, True, True, False, False))
     warn = "".join(f'<p class="warn">Warning: {_e(n)}</p>' for n in report.notes)
+    model = report.figures[0].inputs.partial.model
+    if model.route == "decoupled":
+        derived_text = ("the derived rows follow from the carbody as a free–free beam "
+                        "(eqs 2, 11, 19, 20).")
+        modes_text = "Eigenvalues of the symmetric and antisymmetric 4-DOF systems (eqs 21–22)."
+    else:
+        derived_text = ("the derived rows are the modal mass, stiffness and damping of each "
+                        "flexible mode (beam modes by eqs 2, 11; imported modes as tabulated, "
+                        "kₙ = ωₙ²mₙ, cₙ = 2ζₙωₙmₙ); rows for equipment and series stiffness "
+                        "are the general model's parameters (docs/general-vehicle.md).")
+        halves = ("the symmetric and antisymmetric halves" if model.route == "split"
+                  else "the whole coupled system (the vehicle is not symmetric)")
+        modes_text = (f"Eigenvalues of the general model ({len(model.coordinates)} "
+                      f"coordinates: carbody, bogies, equipment), solved as {_e(halves)}; "
+                      "each mode named by its dominant coordinate.")
     heading = f"railride report: {_e(vehicle.name)} on track {_e(report.spectrum.name)}"
     body = [f"""<header><h1>{heading}</h1>
 <p class="meta">Vertical ride of a two-bogie coach with a flexible carbody after Dumitriu (2015).
@@ -150,17 +173,23 @@ Computed by railride {_e(release)}.</p>
 <nav>{nav}</nav></header>
 {warn}<div class="summary"><b>Key results</b>{_summary(result)}</div>
 <h2 id="vehicle">Vehicle parameters</h2>
-<p>Values in SI units as used by the model; the derived rows follow from the carbody as a
-free–free beam (eqs 2, 11, 19, 20). Also in <a href="vehicle.csv">vehicle.csv</a>.</p>
+<p>Values in SI units as used by the model; {derived_text} Also in
+<a href="vehicle.csv">vehicle.csv</a>.</p>
 {vehicle_table}
 <h2 id="modes">Modes of vibration</h2>
-<p>Eigenvalues of the symmetric and antisymmetric 4-DOF systems (eqs 21–22). Also in
-<a href="modes.csv">modes.csv</a>.</p>
+<p>{modes_text} Also in <a href="modes.csv">modes.csv</a>.</p>
 <div class="wide">{mode_table}</div>
 """]
-    for fig in report.figures:
-        body.append(_figure_html(fig.spec.name, fig.spec.title, fig.caption,
-                                 images[fig.spec.name]))
+    shown = {fig.spec.name: fig for fig in report.figures}
+    skipped = {name: (title, reason) for name, title, reason in report.skipped}
+    for spec in FIGURES:  # registry order, a skipped figure's note in its place
+        if spec.name in shown:
+            fig = shown[spec.name]
+            body.append(_figure_html(spec.name, spec.title, fig.caption, images[spec.name]))
+        elif spec.name in skipped:
+            title, reason = skipped[spec.name]
+            body.append(f'<h2 id="{_e(spec.name)}">{_e(title)}</h2>\n<p class="warn">Not shown '
+                        f"for this vehicle: {_e(reason)}.</p>\n")
     body.append(f"""<h2 id="comfort-table">Comfort numbers</h2>
 <p>At the carbody centre and above both bogies, three significant figures; all measures, with
 the weighted RMS values and a_ZP95, to 12 digits in <a href="comfort.csv">comfort.csv</a>.</p>

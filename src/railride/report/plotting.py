@@ -37,6 +37,7 @@ import math
 from collections.abc import Sequence
 from typing import Any, Literal
 
+import matplotlib
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -48,6 +49,7 @@ from railride.frequency.geometric_filter import GeometricFilter
 from railride.frequency.psd import ResponseSpectra, reference_points
 from railride.frequency.response import CarbodyResponse, PartialResponse
 from railride.pipeline.ride import RideComfort
+from railride.report.contributions import ModeContributions
 from railride.units import m_s_to_kmh
 
 __all__ = [
@@ -64,6 +66,7 @@ __all__ = [
     "plot_acceleration_psd",
     "plot_comfort_vs_speed",
     "plot_geometric_filter",
+    "plot_mode_contributions",
     "plot_partial_responses",
     "plot_response_functions",
     "plot_sperling_vs_speed",
@@ -471,6 +474,58 @@ def plot_acceleration_psd(spectra: ResponseSpectra, ax: Axes | None = None, *,
                  + (" (log axes)" if scale == "log" else ""))
     _legend_below(ax, 3)
     return ax
+
+
+def plot_mode_contributions(contributions: ModeContributions,
+                            axes: Sequence[Axes] | None = None) -> Figure:
+    """Plot each carbody coordinate's acceleration-PSD term at the three points (eq 67).
+
+    One panel per point (centre, above bogie 1, above bogie 2), log–log: a line per
+    coordinate (gid ``<point>_<key>``), the total PSD (black, gid ``<point>_total``) and
+    the sum of the terms (dashed grey, gid ``<point>_sum_of_terms``); total and sum differ
+    by the cross terms (:mod:`railride.report.contributions`).
+
+    Parameters
+    ----------
+    contributions : ModeContributions
+        Output of :func:`railride.report.contributions.mode_contributions` [-].
+    axes : sequence of 3 matplotlib Axes, optional
+        Axes to draw on; a new figure if None [-].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+    """
+    _check(contributions, ModeContributions, "contributions",
+           "railride.report.contributions.mode_contributions")
+    c = contributions
+    fig, panels = _axes_list(axes, len(c.point_names), (8.0, 11.5), nrows=len(c.point_names))
+    f = c.frequency_hz
+    colours = (*matplotlib.colormaps["tab10"].colors,  # type: ignore[attr-defined]
+               *matplotlib.colormaps["tab20"].colors[1::2])  # type: ignore[attr-defined]
+    xlim = _log_frequency_range(f, _peak_frequency(list(c.total_m2_s4_hz), f))
+    for j, (point, ax) in enumerate(zip(c.point_names, panels, strict=True)):
+        for k, (key, label) in enumerate(zip(c.keys, c.labels, strict=True)):
+            (line,) = ax.plot(f, c.terms_m2_s4_hz[k, j], color=colours[k % len(colours)],
+                              linewidth=1.0, label=label)
+            line.set_gid(f"{point}_{key}")
+        (line,) = ax.plot(f, c.total_m2_s4_hz[j], color="black", linewidth=1.6,
+                          label="total PSD (eq 67)")
+        line.set_gid(f"{point}_total")
+        (line,) = ax.plot(f, c.sum_of_terms_m2_s4_hz[j], color="0.5", linestyle="--",
+                          linewidth=1.0, label="sum of the terms (no cross terms)")
+        line.set_gid(f"{point}_sum_of_terms")
+        _log_axes(ax)
+        ax.set_xlim(*xlim)
+        ax.set_ylim(*_log_range([c.total_m2_s4_hz[j]], f, xlim))
+        ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylabel("acc. PSD [(m s⁻²)²/Hz]")
+        ax.set_title(f"{POINT_LABELS.get(point, point)} at {m_s_to_kmh(c.speed_m_s):g} km/h",
+                     fontsize="medium")
+    panels[-1].set_xlabel("frequency f [Hz]")
+    _legend_below(panels[-1], 2)
+    return fig
 
 
 def _bands(ax: Axes, lower: Sequence[float], labels: Sequence[str], colours: Sequence[str],

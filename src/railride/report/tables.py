@@ -35,6 +35,7 @@ __all__ = [
     "Table",
     "comfort_page_table",
     "comfort_table",
+    "general_rows",
     "mode_rows",
     "mode_table",
     "significant",
@@ -116,11 +117,57 @@ def vehicle_rows(vehicle: Vehicle) -> list[tuple[str, str, str, float, str]]:
         (section, key, symbol, value in SI, unit) [-].
     """
     skip = {"first_bending_frequency", "first_bending_damping_ratio"}
+    if vehicle.carbody_modes:  # imported modes: EI and µI do not enter the model
+        skip |= {"bending_stiffness", "bending_damping"}
     rows = [(section, spec.key, spec.symbol,
              float(getattr(getattr(vehicle, section), spec.key)), spec.unit)
             for section, specs in SCHEMA.items() for spec in specs if spec.key not in skip]
+    rows += [row[:5] for row in general_rows(vehicle)]
     derived = [(p.key, p.symbol, p.value, p.unit) for p in derived_parameters(vehicle)]
     return rows + [("derived", k, s, float(v), u) for k, s, v, u in derived]
+
+
+def general_rows(vehicle: Vehicle) -> list[tuple[str, str, str, float, str, str]]:
+    """Rows of the general model's parameters that differ from the paper's vehicle.
+
+    The number of beam modes (when not the paper's 2) or of imported modes, the series
+    stiffness of the vertical dampers (when finite) and every equipment item's mass,
+    position, stiffness and damping; nothing for the paper's vehicle, so its table is
+    unchanged.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle [-].
+
+    Returns
+    -------
+    list of tuple
+        (section, key, symbol, value in SI, unit, meaning) [-].
+    """
+    rows: list[tuple[str, str, str, float, str, str]] = []
+    if vehicle.carbody_modes:
+        rows.append(("carbody", "mode", "N", float(len(vehicle.carbody_modes)), "-",
+                     "flexible modes imported from tables [[carbody.mode]] (derived rows)"))
+    elif vehicle.bending_modes != 2:
+        rows.append(("carbody", "bending_modes", "N", float(vehicle.bending_modes), "-",
+                     "free–free beam modes kept, paper numbering n = 2 … N + 1"))
+    for section, value, symbol in (
+            ("secondary", vehicle.secondary_damper_series_stiffness, "kszc"),
+            ("primary", vehicle.primary_damper_series_stiffness, "kszb")):
+        if math.isfinite(value):
+            rows.append((section, "vertical_damper_series_stiffness", symbol, float(value),
+                         "N/m", "stiffness in series with each vertical damper (Maxwell)"))
+    for item in vehicle.equipment:
+        section = f"equipment.{item.name}"
+        rows += [(section, "mass", "me", float(item.mass), "kg", "equipment mass (not in mc)"),
+                 (section, "position", "xe", float(item.position), "m",
+                  "abscissa of its mounts from the rear end"),
+                 (section, "stiffness", "ke", float(item.stiffness), "N/m",
+                  "total vertical stiffness of its mounts"),
+                 (section, "damping", "ce", float(item.damping), "N*s/m",
+                  "total vertical damping of its mounts")]
+    return rows
 
 
 def vehicle_table(rows: Sequence[tuple[str, str, str, float, str]]) -> bytes:
