@@ -12,7 +12,7 @@ from railride.cli import common
 from railride.comfort import registry
 from railride.frequency.psd import acceleration_psd
 from railride.frequency.response import partial_response
-from railride.model.vehicle import SCHEMA
+from railride.model.vehicle import SCHEMA, Vehicle
 from railride.pipeline.ride import ride_comfort
 from railride.pipeline.sweep import LEGACY_COLUMNS, parameter_sweep
 from railride.track.registry import track_spectrum
@@ -92,8 +92,10 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     "Measure columns", tuple(registry.measure(c, "ride") for c in LEGACY_COLUMNS), "ride"))
 @common.vehicle_argument
 @click.option("--parameter", "parameter", required=True,
-              help="Vehicle parameter as in the TOML file, e.g. secondary.vertical_stiffness "
-                   "or carbody.first_bending_frequency.")
+              help="Vehicle parameter as in the TOML file, e.g. secondary.vertical_stiffness, "
+                   "carbody.first_bending_frequency, carbody.bending_modes, "
+                   "secondary.vertical_damper_series_stiffness or "
+                   "equipment.<name>.stiffness (mass, position, stiffness, damping).")
 @click.option("--values", "values", required=True,
               help='Comma-separated values, SI or with units, e.g. "200 kN/m,300 kN/m".')
 @common.ride_options
@@ -109,24 +111,56 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     """
     v = common.speeds_from_options(speed, speeds)
     band = (fmin, fmax)
-    section, _, key = parameter.partition(".")
-    spec = next((f for f in SCHEMA.get(section, ()) if f.key == key), None)
-    if spec is None:
-        known = [f"{s}.{f.key}" for s, specs in SCHEMA.items() for f in specs]
-        raise click.BadParameter(f"{parameter!r}: unknown; expected one of {known}",
-                                 param_hint="'--parameter'")
-    numbers = [to_si(parameter, _number_or_text(item), spec.unit) for item in values.split(",")]
     vehicle = common.load(vehicle_file)
-    result = parameter_sweep(vehicle, f"{section}__{key}", numbers, v,
-                             track=track_spectrum(track), band_hz=band, rtol=rtol,
-                             progress=True)
+    name, unit = _sweep_parameter(parameter, vehicle)
+    numbers = [to_si(parameter, _number_or_text(item), unit) for item in values.split(",")]
+    result = parameter_sweep(vehicle, name, numbers, v, track=track_spectrum(track),
+                             band_hz=band, rtol=rtol, progress=True)
     table = result.to_table(legacy_names=True)
+    label = f"{parameter} [{unit}]"
+    if label not in table:  # a general-model parameter: its unit from the schema here
+        table = {label if k == result.parameter_label else k: c for k, c in table.items()}
     common.write_csv(output, list(table), list(table.values()), overwrite=force)
     first = result.results[0]
     n_speeds, n_points = first.a_rms_m_s2.shape
     common.echo_written(output, f"{len(numbers)} values of {parameter} x {n_speeds} speeds "
                         f"x {n_points} points (point_x_m: centre {first.x_m[0]:g} m, bogie1 "
                         f"{first.x_m[1]:g} m, bogie2 {first.x_m[2]:g} m)")
+
+
+GENERAL_PARAMETERS: dict[str, str] = {
+    "carbody.bending_modes": "dimensionless",
+    "secondary.vertical_damper_series_stiffness": "N/m",
+    "primary.vertical_damper_series_stiffness": "N/m",
+}
+"""Parameters of the general model (issue 9) a sweep may vary beside :data:`SCHEMA`'s, with
+their units as the vehicle file reads them (:mod:`railride.model.components`)."""
+
+EQUIPMENT_UNITS: dict[str, str] = {"mass": "kg", "position": "m", "stiffness": "N/m",
+                                   "damping": "N*s/m"}
+"""Units of the parameters of an ``[[equipment]]`` item, swept as
+``equipment.<name>.<key>`` (:data:`railride.model.components.EQUIPMENT_KEYS`)."""
+
+
+def _sweep_parameter(parameter: str, vehicle: Vehicle) -> tuple[str, str]:
+    """``Vehicle.replace`` name and unit of ``--parameter``, or a usage error listing all."""
+    section, _, key = parameter.partition(".")
+    spec = next((f for f in SCHEMA.get(section, ()) if f.key == key), None)
+    if spec is not None:
+        return f"{section}__{key}", spec.unit
+    if parameter in GENERAL_PARAMETERS:
+        return f"{section}__{key}", GENERAL_PARAMETERS[parameter]
+    items = [e.name for e in vehicle.equipment]
+    item, _, field = key.partition(".")
+    if section == "equipment" and item in items and field in EQUIPMENT_UNITS:
+        return f"equipment__{item}__{field}", EQUIPMENT_UNITS[field]
+    known = [f"{s}.{f.key}" for s, specs in SCHEMA.items() for f in specs]
+    known += list(GENERAL_PARAMETERS)
+    known += [f"equipment.{name}.{k}" for name in items for k in EQUIPMENT_UNITS]
+    if not items:
+        known.append("equipment.<name>.<key> (the vehicle has no [[equipment]])")
+    raise click.BadParameter(f"{parameter!r}: unknown; expected one of {', '.join(known)}",
+                             param_hint="'--parameter'")
 
 
 def _number_or_text(item: str) -> float | str:

@@ -54,16 +54,30 @@ def frf(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray 
 @common.vehicle_argument
 @common.json_option
 def modes(vehicle_file: Path | None, as_json: bool) -> None:
-    """Print the natural frequencies, damping ratios and dominant coordinates."""
-    table = modal_analysis(common.load(vehicle_file))
+    """Print the natural frequencies, damping ratios and dominant coordinates.
+
+    Every mode of the model: carbody rigid and flexible modes (beam or imported), bogie
+    and equipment modes. With --json, ``coordinates`` names the entries of each mode's
+    ``energy_share`` (a split symmetric vehicle: those of its half system).
+    """
+    v = common.load(vehicle_file)
+    table = modal_analysis(v)
     if as_json:
-        click.echo(json.dumps({"modes": [m.as_dict() for m in table]}, indent=2))
+        data: dict[str, object] = {"modes": [m.as_dict() for m in table]}
+        shares = {len(m.energy_share) for m in table}
+        coordinates = assemble_model(v).coordinates
+        if shares == {len(coordinates)}:
+            data["coordinates"] = list(coordinates)
+        click.echo(json.dumps(data, indent=2))
         return
     click.echo(f"{'system':<14} {'f [Hz]':>8} {'zeta [-]':>9}  dominant coordinate")
     for m in table:
         note = "  (overdamped)" if m.overdamped else ""
         click.echo(f"{m.symmetry:<14} {m.frequency_hz:8.3f} {m.damping_ratio:9.4f}  "
                    f"{m.dominant_coordinate}{note}")
+    if not v.is_paper_vehicle and any(m.overdamped for m in table):
+        click.echo("overdamped: real poles (f = |λ|/2π); with series-stiffness dampers these "
+                   "include each damper's internal state, named by the coordinate it moves most")
 
 
 _SKIPPED = frozenset({"first_bending_frequency", "first_bending_damping_ratio"})

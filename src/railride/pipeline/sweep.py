@@ -23,7 +23,10 @@ from railride.io.files import write_csv
 from railride.model.vehicle import SCHEMA, Vehicle
 from railride.pipeline.ride import RideComfort, ride_comfort
 
-__all__ = ["LEGACY_COLUMNS", "ParameterSweep", "parameter_sweep"]
+__all__ = ["INTEGER_PARAMETERS", "LEGACY_COLUMNS", "ParameterSweep", "parameter_sweep"]
+
+INTEGER_PARAMETERS = frozenset({"carbody__bending_modes"})
+"""Parameters that count something; their whole-number values are passed as integers."""
 
 LEGACY_COLUMNS: tuple[str, ...] = (
     "a_rms_m_s2", "a_w_rms_m_s2", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631_m_s2")
@@ -143,7 +146,10 @@ def parameter_sweep(vehicle: Vehicle, parameter: str, values: Sequence[float],
     vals = np.asarray(values, dtype=float)
     if vals.ndim != 1 or vals.size == 0:
         raise ParameterError(f"values = {describe(values)}: expected a non-empty list of numbers")
-    vehicles = [vehicle.replace(**{parameter: float(v)}) for v in vals]  # validates all first
+    # a count (carbody__bending_modes) is an integer parameter: pass whole numbers as int
+    as_value = int if parameter in INTEGER_PARAMETERS else float
+    vehicles = [vehicle.replace(**{parameter: as_value(v) if float(v).is_integer() else float(v)})
+                for v in vals]  # validates all first
     results = tuple(ride_comfort(v, speeds_m_s, **options)
                     for v in tqdm(vehicles, disable=None if progress else True,
                                   desc=parameter, unit="value"))
