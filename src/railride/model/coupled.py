@@ -139,11 +139,17 @@ class CoupledModel:
         np.multiply(w[:, None, None], stiff[1], out=z.imag)
         rows, cols = np.nonzero(mass)
         z.real[:, rows, cols] -= w[:, None] ** 2 * mass[rows, cols]
-        g = force[0] + 1j * w[:, None, None] * force[1]
-        if len(laws) > 2:  # the series laws: one matrix product for every frequency
-            s = np.stack([law.at(w) for law in laws[2:]], axis=-1)  # (nf, ns)
-            z += (s @ stiff[2:].reshape(len(laws) - 2, -1)).reshape(z.shape)
-            g += (s @ force[2:].reshape(len(laws) - 2, -1)).reshape(g.shape)
+        g = np.empty((w.size,) + force.shape[1:], dtype=complex)
+        g.real = force[0]
+        np.multiply(w[:, None, None], force[1], out=g.imag)
+        # the series laws (a few): s(ω)·B added to Re and Im, vectorised over frequency
+        # (a complex-by-real matmul on strided views is many times slower than this)
+        for law, b, a in zip(laws[2:], stiff[2:], force[2:], strict=True):
+            s = law.at(w)[:, None, None]
+            z.real += s.real * b
+            z.imag += s.imag * b
+            g.real += s.real * a
+            g.imag += s.imag * a
         return z, g
 
     def axle_partials(self, omega: np.ndarray) -> np.ndarray:
@@ -206,10 +212,9 @@ class CoupledModel:
             Solve the whole system, or its symmetric and antisymmetric halves.
         """
         if route == "coupled":
-            h = self.axle_partials(omega)
-            flat = h.reshape(-1, 4)  # one product for all frequencies
-            return ((flat @ SYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)),
-                    (flat @ ANTISYMMETRIC_MODE_SIGNS.T).reshape(h.shape[:2] + (2,)))
+            h = self.axle_partials(omega)  # H S±ᵀ in real arithmetic on Re and Im (fast)
+            return (_times_signs(h, SYMMETRIC_MODE_SIGNS),
+                    _times_signs(h, ANTISYMMETRIC_MODE_SIGNS))
         laws, stiff, force = self._groups()
         halves = []
         for basis in self.split_bases():
@@ -386,3 +391,11 @@ def build_coupled(vehicle: Vehicle, modes: tuple[CarbodyMode, ...]) -> CoupledMo
     return CoupledModel(coordinates=tuple(names), mass=np.diag(mass),
                         elements=tuple(elements), carbody_size=nc,
                         mirror=_mirror(vehicle, modes))
+
+
+def _times_signs(h: np.ndarray, signs: np.ndarray) -> np.ndarray:
+    """H Sᵀ for complex H (nf, nq, 4) and real axle signs S (2, 4), shape (nf, nq, 2)."""
+    out = np.empty(h.shape[:2] + (signs.shape[0],), dtype=complex)
+    out.real = h.real @ signs.T
+    out.imag = h.imag @ signs.T
+    return out
