@@ -18,6 +18,21 @@ edge extension) is in docs/theory.md ("The same measures from a record"); the me
 end-to-end weighting error per weighting and sampling rate, and the tests that assert it,
 in docs/accuracy.md, section 4.
 
+How the filters start: each weighting filter starts in the steady state of the record's
+first sample x₀, as if the record had stood at x₀ for ever before it began. Every weighting
+here (Wb, Wd, Wk, Sperling's B) has gain 0 at 0 Hz, so that steady state has output 0 and
+is the same as filtering x - x₀ from rest (which is how it is done, before the
+oversampling). A constant (gravity, 9.81 m s⁻², or a sensor bias) is therefore removed
+exactly, not turned into a step: the measures of x + c equal those of x to rounding
+(≈ 1e-15 relative), and a record without offset loses only the start-up step from 0 to x₀
+that starting from rest would have added. The unweighted RMS ``a_rms_m_s2`` is taken about
+the record's mean. Sperling's periodogram ignores a constant (B(0) = 0) either way.
+
+Memory: :class:`RecordAccumulator` takes the record in chunks (oversampling, filter state
+and window sums carried over), so a long record (:func:`railride.io.records.evaluate_file`
+streams its CSV) needs memory of the order of one chunk; :func:`evaluate_acceleration` is
+the same accumulator fed one chunk.
+
 Which measures are computed, and from which weighted quantity of the record, is read from
 :mod:`railride.comfort.registry` (each measure's record form); the record quantities
 (weighted signals, 5 s window RMS values, block periodograms) are computed once each.
@@ -46,16 +61,19 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import firwin, resample_poly
+from scipy import signal as sps
+from scipy.signal import firwin, resample_poly, upfirdn
 
 from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
 from railride.comfort import registry, weighting
 from railride.comfort.measures import sperling_from_weighted_mean_square
+from railride.comfort.weighting import weighting_magnitude_squared
 from railride.errors import ParameterError, describe
 from railride.io.files import write_csv
 
-__all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "EvaluationResult", "effective_weighting_response",
+__all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "EvaluationResult", "RecordAccumulator",
+           "effective_weighting_response",
            "evaluate_acceleration", "oversampling_factor", "p95_of_windows",
            "periodogram_mean_square", "sperling_time_domain", "weight_signal", "window_rms"]
 
@@ -316,6 +334,10 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
                   weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ) -> np.ndarray:
     """Weight a record accurately: oversample by m, then filter at m·fs (module notes).
 
+    The filter starts in the steady state of the record's first sample (module notes,
+    "How the filters start"): the record minus its first sample is filtered from rest,
+    which is the same for these weightings, whose gain at 0 Hz is 0.
+
     Parameters
     ----------
     signal : numpy.ndarray
@@ -344,6 +366,8 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
             f"fs_hz: got {fs_hz!r} Hz, too low for weighting {name!r}; expected fs_hz >= "
             f"{fs_min:g} Hz (the weighting band reaches {0.4 * fs_min:g} Hz = 0.4 fs)")
     m = oversampling_factor(fs_hz, weighting_rate_hz)
+    signal = np.asarray(signal, dtype=float)
+    signal = signal - signal[0]
     if m == 1:
         x = signal
     else:
@@ -444,8 +468,11 @@ def p95_of_windows(signal: np.ndarray, fs_hz: float, name: str,
     ----------
     .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
     """
-    record = _RecordQuantities({"z": signal}, fs_hz, weighting_rate_hz)
-    return record.window_p95("z", name), record.window_rms("z", name)
+    x = np.asarray(signal, dtype=float)
+    m = oversampling_factor(fs_hz, weighting_rate_hz)
+    rms = window_rms(weight_signal(x, fs_hz, name, weighting_rate_hz),
+                     m * int(round(cc.EN12299_WINDOW_S * fs_hz)))
+    return float(np.percentile(rms, cc.EN12299_PERCENTILE)), rms
 
 
 def sperling_time_domain(signal: np.ndarray, fs_hz: float, direction: str = "vertical") -> float:
@@ -509,42 +536,261 @@ def periodogram_mean_square(signal: np.ndarray, fs_hz: float, name: str) -> floa
     return float(np.mean(g, axis=0) @ b2) * (fs_hz / n)
 
 
-class _RecordQuantities:
-    """The record-form inputs of :mod:`railride.comfort.registry` for one record.
+class _Upsampler:
+    """Chunk-by-chunk form of the oversampling of :func:`weight_signal` (same numbers).
 
-    Weighted signals and window RMS values are computed once per (axis, weighting).
+    The record (already referred to its initial level) is extended by its odd reflection
+    at both ends and interpolated by m with the FIR of :func:`scipy.signal.resample_poly`
+    (``firwin(20·m + 1, 1/m, kaiser 5)·m``, zero phase): output sample i = k·m + p needs
+    the extended record from k - 10 to k + 10, so it is produced as soon as those samples
+    have arrived, and at most 20 + 2·16 record samples are held between chunks.
     """
 
-    def __init__(self, signals: dict[str, np.ndarray], fs_hz: float, rate_hz: float) -> None:
-        self.signals, self.fs_hz, self.rate_hz = signals, fs_hz, rate_hz
-        self._weighted: dict[tuple[str, str | None], np.ndarray] = {}
-        self._windows: dict[tuple[str, str], np.ndarray] = {}
+    def __init__(self, m: int) -> None:
+        self.m, self.pad, self.half = m, _EDGE_PAD_SAMPLES, 10
+        self.taps = firwin(20 * m + 1, 1.0 / m, window=("kaiser", 5.0)) * m
+        self.head: list[np.ndarray] = []       # the first pad + 1 samples, until known
+        self.started = False
+        self.buffer = np.empty(0)              # extended record from index buffer_start
+        self.buffer_start = 0                  # extended-record index of buffer[0]
+        self.next_k = 0                        # next record sample whose outputs are due
+        self.n = 0                             # record samples received
+        self.last = np.empty(0)                # last pad + 1 record samples (the tail)
 
-    def weighted(self, axis: str, name: str | None) -> np.ndarray:
-        """The record weighted by ``name`` (:func:`weight_signal`), or as recorded for None."""
-        key = (axis, name)
-        if key not in self._weighted:
-            x = self.signals[axis]
-            self._weighted[key] = x if name is None else weight_signal(x, self.fs_hz, name,
-                                                                       self.rate_hz)
-        return self._weighted[key]
+    def _emit(self, k_stop: int) -> np.ndarray:
+        """Outputs for record samples next_k .. k_stop - 1 (all their inputs present)."""
+        if k_stop <= self.next_k:
+            return np.empty(0)
+        m, pad, half = self.m, self.pad, self.half
+        lo = self.next_k - half + pad - self.buffer_start     # buffer index of first input
+        hi = k_stop - 1 + half + pad - self.buffer_start + 1
+        seg = self.buffer[lo:hi]
+        full = upfirdn(self.taps, seg, up=m)
+        out = full[2 * half * m: 2 * half * m + (k_stop - self.next_k) * m]
+        self.next_k = k_stop
+        drop = self.next_k - half + pad - self.buffer_start
+        self.buffer = self.buffer[drop:]
+        self.buffer_start += drop
+        return out
 
+    def feed(self, y: np.ndarray) -> np.ndarray:
+        """Take the next record samples; return the oversampled samples now complete."""
+        self.n += y.size
+        self.last = np.concatenate([self.last, y])[-(self.pad + 1):]
+        if not self.started:
+            self.head.append(y)
+            first = np.concatenate(self.head)
+            if first.size <= self.pad:
+                return np.empty(0)
+            self.started, self.head = True, []
+            y = first
+            ext_head = 2.0 * y[0] - y[self.pad:0:-1]
+            self.buffer = np.concatenate([ext_head, y])
+        else:
+            self.buffer = np.concatenate([self.buffer, y])
+        end = self.buffer_start + self.buffer.size           # extended index after last
+        return self._emit(end - self.half - self.pad)
+
+    def finish(self) -> np.ndarray:
+        """Append the end reflection; return the remaining oversampled samples."""
+        if not self.started:            # fewer than pad + 1 samples: not used by evaluate
+            raise ParameterError(f"record = {self.n} samples: expected more than "
+                                 f"{self.pad} samples to oversample")
+        y = self.last
+        tail = 2.0 * y[-1] - y[-2:-self.pad - 2:-1]
+        self.buffer = np.concatenate([self.buffer, tail])
+        return self._emit(self.n)
+
+
+class _WeightedChannel:
+    """One weighting of one axis, filtered chunk by chunk (sosfilt with its state carried)."""
+
+    def __init__(self, sos: np.ndarray, window: int) -> None:
+        self.sos, self.window = sos, window
+        self.zi = np.zeros((sos.shape[0], 2))     # steady state of the initial level 0
+        self.sum_sq = 0.0
+        self.count = 0
+        self.partial_sq, self.partial_n = 0.0, 0
+        self.windows: list[np.ndarray] = []
+
+    def feed(self, u: np.ndarray) -> None:
+        if u.size == 0:
+            return
+        w, self.zi = sps.sosfilt(self.sos, u, zi=self.zi)
+        sq = w * w
+        self.sum_sq += float(np.sum(sq))
+        self.count += sq.size
+        i = 0
+        if self.partial_n:
+            take = min(self.window - self.partial_n, sq.size)
+            self.partial_sq += float(np.sum(sq[:take]))
+            self.partial_n += take
+            i = take
+            if self.partial_n == self.window:
+                self.windows.append(np.array([self.partial_sq]))
+                self.partial_sq, self.partial_n = 0.0, 0
+        n_full = (sq.size - i) // self.window
+        if n_full:
+            block = sq[i: i + n_full * self.window].reshape(n_full, self.window)
+            self.windows.append(np.sum(block, axis=1))
+            i += n_full * self.window
+        if i < sq.size:
+            self.partial_sq += float(np.sum(sq[i:]))
+            self.partial_n += sq.size - i
+
+    def window_rms(self) -> np.ndarray:
+        sums = np.concatenate(self.windows) if self.windows else np.empty(0)
+        return np.sqrt(sums / self.window)
+
+
+class RecordAccumulator:
+    """Comfort measures of a record fed in chunks, with memory bounded by the chunk.
+
+    Every quantity the registry's record forms need is accumulated incrementally: the
+    record is referred to its first sample (module notes, "How the filters start"),
+    oversampled (:class:`_Upsampler`), filtered by each weighting with the filter state
+    carried from chunk to chunk, and reduced at once to the sums of squares of the
+    5 s windows and of the whole record; Sperling's block periodograms are summed block by
+    block. Only the window sums (one value per 5 s) grow with the record.
+    :func:`evaluate_acceleration` is this class fed the whole record as one chunk, so a
+    streamed evaluation equals the in-memory one up to the order of floating-point sums.
+
+    Parameters
+    ----------
+    fs_hz : float
+        Sampling rate, at least 100 Hz [Hz].
+    axes : tuple of str
+        ``("z",)`` or ``("z", "x", "y")``.
+    weighting_rate_hz : float, optional
+        Lowest rate at which the weighting filters run [Hz].
+    """
+
+    def __init__(self, fs_hz: float, axes: tuple[str, ...] = ("z",),
+                 weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ) -> None:
+        self.fs_hz = _check_fs(fs_hz)
+        self.rate_hz = _check_fs(weighting_rate_hz, "weighting_rate_hz")
+        self.axes = axes
+        self.m = oversampling_factor(self.fs_hz, self.rate_hz)
+        self.n_block = int(round(cc.EN12299_WINDOW_S * self.fs_hz))
+        self.measures = registry.record_measures(axes)
+        filtered: dict[str, list[str]] = {a: [] for a in axes}
+        self.spectral: dict[tuple[str, str], np.ndarray] = {}
+        for meas in self.measures:
+            if meas.kind == "derived" or meas.weighting is None:
+                continue
+            if meas.record_input == "periodogram":
+                self.spectral[(meas.axis, meas.weighting)] = np.zeros(self.n_block // 2 + 1)
+            elif meas.weighting not in filtered[meas.axis]:
+                filtered[meas.axis].append(meas.weighting)
+        self.channels: dict[tuple[str, str], _WeightedChannel] = {}
+        for axis, names in filtered.items():
+            for name in names:
+                fs_min = digital.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
+                if self.fs_hz < fs_min:
+                    raise ParameterError(
+                        f"fs_hz: got {self.fs_hz!r} Hz, too low for weighting {name!r}; "
+                        f"expected fs_hz >= {fs_min:g} Hz (the weighting band reaches "
+                        f"{0.4 * fs_min:g} Hz = 0.4 fs)")
+                sos = digital.digital_weighting(name, self.fs_hz * self.m).sos  # type: ignore
+                self.channels[(axis, name)] = _WeightedChannel(sos, self.m * self.n_block)
+        self.upsamplers = {a: _Upsampler(self.m) for a in axes} if self.m > 1 else {}
+        self.level: dict[str, float] = {}
+        self.n = 0
+        self.sum_y = dict.fromkeys(axes, 0.0)
+        self.sum_y2 = dict.fromkeys(axes, 0.0)
+        self.block_buffer = {a: np.empty(0) for a in axes}
+        self.n_blocks = 0
+
+    def feed(self, chunk: Mapping[str, np.ndarray]) -> None:
+        """Take the next samples of every axis (equal lengths, finite) [m s⁻²].
+
+        Parameters
+        ----------
+        chunk : mapping of str to numpy.ndarray
+            The next samples of each axis of ``axes`` [m s⁻²].
+        """
+        sizes = {np.asarray(chunk[a]).size for a in self.axes}
+        if len(sizes) != 1:
+            raise ParameterError(f"chunk = sizes {sorted(sizes)}: expected the same number "
+                                 "of samples for every axis")
+        size = sizes.pop()
+        if size == 0:
+            return
+        for axis in self.axes:
+            x = np.asarray(chunk[axis], dtype=float)
+            if axis not in self.level:
+                self.level[axis] = float(x[0])
+            y = x - self.level[axis]
+            self.sum_y[axis] += float(np.sum(y))
+            self.sum_y2[axis] += float(np.sum(y * y))
+            u = self.upsamplers[axis].feed(y) if self.m > 1 else y
+            for (a, _), channel in self.channels.items():
+                if a == axis:
+                    channel.feed(u)
+            self._feed_blocks(axis, y)
+        self.n += size
+
+    def _feed_blocks(self, axis: str, y: np.ndarray) -> None:
+        keys = [k for k in self.spectral if k[0] == axis]
+        if not keys:
+            return
+        buf = np.concatenate([self.block_buffer[axis], y])
+        n_full = buf.size // self.n_block
+        if n_full:
+            blocks = buf[: n_full * self.n_block].reshape(n_full, self.n_block)
+            power = np.sum(np.abs(np.fft.rfft(blocks, axis=1)) ** 2, axis=0)
+            for key in keys:
+                self.spectral[key] += power
+            if axis == self.axes[0]:
+                self.n_blocks += n_full
+        self.block_buffer[axis] = buf[n_full * self.n_block:]
+
+    def finish(self) -> EvaluationResult:
+        """Flush the oversampling and return the measures of the whole record.
+
+        Returns
+        -------
+        EvaluationResult
+            The comfort measures.
+        """
+        if self.n < self.n_block:
+            raise ParameterError(
+                f"az has {self.n} samples ({self.n / self.fs_hz:g} s at fs_hz="
+                f"{self.fs_hz:g}); expected at least one {cc.EN12299_WINDOW_S:g} s window = "
+                f"{self.n_block} samples")
+        for axis, up in self.upsamplers.items():
+            u = up.finish()
+            for (a, _), channel in self.channels.items():
+                if a == axis:
+                    channel.feed(u)
+        values: dict[str, float | None] = dict.fromkeys(m.name for m in registry.MEASURES)
+        for meas in self.measures:                       # sources before derived measures
+            values[meas.name] = meas.from_record(self, values)
+        rms_z = self.window_rms("z", "wb")
+        return EvaluationResult(values=values, window_rms_z_m_s2=rms_z, fs_hz=self.fs_hz,
+                                duration_s=self.n / self.fs_hz, n_windows=int(rms_z.size))
+
+    # -- the record quantities of railride.comfort.registry.RecordQuantities
     def weighted_mean_square(self, axis: str, weighting: str | None) -> float:
-        """Mean square of the weighted record over its whole length [(m s⁻²)²]."""
-        return float(np.mean(self.weighted(axis, weighting) ** 2))
+        """Mean square of the weighted record; unweighted: about the record's mean."""
+        if weighting is None:
+            mean = self.sum_y[axis] / self.n
+            return max(self.sum_y2[axis] / self.n - mean * mean, 0.0)
+        channel = self.channels[(axis, weighting)]
+        return channel.sum_sq / channel.count
 
     def periodogram_mean_square(self, axis: str, weighting: str) -> float:
         """Weighted mean square from the 5 s block periodogram [(m s⁻²)²]."""
-        return periodogram_mean_square(self.signals[axis], self.fs_hz, weighting)
+        n, fs = self.n_block, self.fs_hz
+        g = self.spectral[(axis, weighting)] / (self.n_blocks * fs * n)
+        g[1: (n + 1) // 2] *= 2.0
+        freq = np.fft.rfftfreq(n, d=1.0 / fs)
+        b2 = weighting_magnitude_squared(weighting, freq)  # type: ignore
+        return float(g @ b2) * (fs / n)
 
     def window_rms(self, axis: str, weighting: str) -> np.ndarray:
         """Consecutive 5 s RMS values of the weighted record [m s⁻²]."""
-        key = (axis, weighting)
-        if key not in self._windows:
-            m = oversampling_factor(self.fs_hz, self.rate_hz)
-            self._windows[key] = window_rms(self.weighted(axis, weighting),
-                                            m * int(round(cc.EN12299_WINDOW_S * self.fs_hz)))
-        return self._windows[key]
+        return self.channels[(axis, weighting)].window_rms()
 
     def window_p95(self, axis: str, weighting: str) -> float:
         """95th percentile (linear interpolation) of the 5 s RMS values [m s⁻²]."""
@@ -553,8 +799,8 @@ class _RecordQuantities:
 
 def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None = None,
                           ay: ArrayLike | None = None,
-                          weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ
-                          ) -> EvaluationResult:
+                          weighting_rate_hz: float = DEFAULT_WEIGHTING_RATE_HZ,
+                          chunk_samples: int | None = None) -> EvaluationResult:
     """Comfort measures of an acceleration record (EN 12299 [1], Sperling [2], ISO 2631-1 [3]).
 
     See the module docstring for the methods: N_MVZ (and N_MV) by the EN 12299 standard
@@ -574,6 +820,9 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
     weighting_rate_hz : float, optional
         Lowest rate at which the Wb, Wd and Wk filters run; the record is oversampled by
         an integer factor to reach it (module notes; default 1000 Hz) [Hz].
+    chunk_samples : int, optional
+        Feed the record to :class:`RecordAccumulator` in chunks of this many samples
+        (the result is the same to rounding; for tests and streaming) [-].
 
     Returns
     -------
@@ -612,11 +861,14 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
             raise ParameterError(f"ax, ay and az must have the same length; got {x.size}, "
                                  f"{y.size} and {z.size} samples")
     signals = {"z": z} if x is None or y is None else {"z": z, "x": x, "y": y}
-    record = _RecordQuantities(signals, fs, rate)
-    values: dict[str, float | None] = dict.fromkeys(m.name for m in registry.MEASURES)
-    for m in registry.record_measures(tuple(signals)):   # sources before derived measures
-        values[m.name] = m.from_record(record, values)
-    rms_z = record.window_rms("z", "wb")
-    return EvaluationResult(
-        values=values,
-        window_rms_z_m_s2=rms_z, fs_hz=fs, duration_s=z.size / fs, n_windows=int(rms_z.size))
+    record = RecordAccumulator(fs, tuple(signals), rate)
+    if chunk_samples is None:
+        record.feed(signals)
+    else:
+        step = int(chunk_samples)
+        if step < 1:
+            raise ParameterError(f"chunk_samples = {describe(chunk_samples)}: expected an "
+                                 "integer >= 1")
+        for i in range(0, z.size, step):
+            record.feed({a: v[i: i + step] for a, v in signals.items()})
+    return record.finish()
