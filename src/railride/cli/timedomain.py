@@ -135,9 +135,17 @@ def evaluate_command(file: Path, fs_hz: float | None, column: tuple[str, ...],
                      as_json: bool) -> None:
     """Comfort measures of an acceleration record (EN 12299, Sperling, ISO 2631-1).
 
-    Accelerations in m/s^2 with a time column in seconds (time_s, or a header starting
-    with "time") or --fs. For a file written by 'railride simulate' the vertical column
-    defaults to centre_acc_m_s2; otherwise give --column az=NAME.
+    A time column (time_s, a header starting with "time", or "t [unit]") or --fs. A unit
+    in a header is converted: accelerations m/s^2, mm/s^2, cm/s^2 or g (9.80665 m/s^2),
+    e.g. "az [g]" or acc_z_m_s2; times s, ms, us, min, h, e.g. "t [ms]"; a header
+    without a unit is read in m/s^2 (times in s); any other unit is refused. Only the
+    time and the selected columns are read; other columns may hold anything. For a file
+    written by 'railride simulate' the vertical column defaults to centre_acc_m_s2;
+    otherwise give --column az=NAME (the header, with or without its unit).
+
+    The weighting filters start in the steady state of each column's first sample, so a
+    constant (gravity, a sensor bias) does not change any measure; the unweighted RMS
+    is about the mean. The file is read in blocks: memory does not grow with its length.
     """
     report = evaluate_file(file, fs_hz=fs_hz, columns=_column_options(column))
     if as_json:

@@ -12,6 +12,15 @@ time column the caller gives the rate (``fs_hz``, ``--fs``); with both, they mus
 a ValueError) naming the file, line and column where it can, the value found and what was
 expected.
 
+:func:`evaluate_file` streams the file (two passes, a block of :data:`CHUNK_BYTES` at a
+time; memory bounded by the block, not the file) and reads only the time column and the
+selected columns, so other columns may hold anything (text, empty cells). A unit in a
+selected column's header is converted to m s⁻² (``az [g]``, ``az [mm/s^2]``,
+``acc_z_m_s2``; :data:`ACCELERATION_UNITS`, g = 9.80665 m s⁻²) or to s for the time column
+(``time [s]``, ``t [ms]``, ``time_ms``; :data:`TIME_UNITS`), and any other unit is refused;
+a header without a unit is read in m s⁻² (s). A UTF-8 byte-order mark is accepted.
+:func:`read_acceleration_csv` reads a whole file into memory as it is (no conversion).
+
 :func:`evaluate_file` sends the vertical column (default ``centre_acc_m_s2``, as written by
 ``railride simulate``) and optionally the longitudinal and lateral ones to
 :func:`railride.timedomain.evaluate.evaluate_acceleration`: EN 12299 [1] N_MVZ / N_MV,
@@ -30,22 +39,26 @@ References
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal, get_args
+from typing import Any, BinaryIO, Literal, get_args
 
 import numpy as np
 
+from railride import validation
 from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
 from railride.errors import DataFileError, ParameterError, describe
 from railride.io.files import write_csv
-from railride.timedomain.evaluate import EvaluationResult, evaluate_acceleration
+from railride.timedomain.evaluate import EvaluationResult, RecordAccumulator
 
-__all__ = ["AXES", "FS_AGREEMENT_TOLERANCE", "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN",
-           "TIME_UNIFORMITY_TOLERANCE", "AccelerationRecord", "Axis", "FileEvaluation",
-           "evaluate_file", "read_acceleration_csv"]
+__all__ = ["ACCELERATION_UNITS", "AXES", "CHUNK_BYTES", "FS_AGREEMENT_TOLERANCE",
+           "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN", "STANDARD_GRAVITY_M_S2",
+           "TIME_UNIFORMITY_TOLERANCE", "TIME_UNITS", "AccelerationRecord", "Axis",
+           "FileEvaluation", "RecordInfo", "column_unit", "evaluate_file",
+           "read_acceleration_csv"]
 
 Axis = Literal["az", "ax", "ay"]
 AXES: tuple[str, ...] = get_args(Axis)
@@ -161,23 +174,7 @@ def _parse(path: Path, lines: list[tuple[int, str]]) -> tuple[tuple[str, ...], n
     if not lines:
         raise DataFileError(f"{path}: empty; expected a header line and data lines")
     header_no, header = lines[0]
-    delimiter = next((d for d in _DELIMITERS if d in header), ",")
-    names = tuple(_split(header, delimiter))
-    for j, name in enumerate(names, start=1):
-        if not name:
-            raise DataFileError(f"{path}: line {header_no}: column {j} of the header is "
-                                "empty; expected a column name")
-        try:
-            float(name)
-        except ValueError:
-            pass
-        else:
-            raise DataFileError(f"{path}: line {header_no}: header cell {name!r} is a number; "
-                                "expected a header line of column names first")
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise DataFileError(f"{path}: line {header_no}: repeated column name(s) "
-                            f"{', '.join(map(repr, duplicates))}; expected unique names")
+    names, delimiter = _header(path, header_no, header)
     body = lines[1:]
     if not body:
         raise DataFileError(f"{path}: header only, no data lines; expected one line per "
@@ -314,15 +311,15 @@ class FileEvaluation:
         The file.
     columns : dict of str to str
         Which column was used for each of "az", "ax", "ay".
-    record : AccelerationRecord
-        The record read.
+    record : RecordInfo
+        What was read: columns, sampling rate, number of samples, units.
     result : EvaluationResult
         The measures (:func:`railride.timedomain.evaluate.evaluate_acceleration`).
     """
 
     path: Path
     columns: Mapping[str, str]
-    record: AccelerationRecord
+    record: RecordInfo
     result: EvaluationResult
 
     def as_dict(self) -> dict[str, Any]:
@@ -377,9 +374,326 @@ def _check_columns(columns: Mapping[str, str] | None) -> dict[str, str]:
     return chosen
 
 
+STANDARD_GRAVITY_M_S2 = 9.80665
+"""Standard gravity g_n, the value of the unit ``g`` in a column header [m s⁻²]."""
+
+ACCELERATION_UNITS: dict[str, float] = {
+    "m/s2": 1.0, "ms-2": 1.0, "mm/s2": 1e-3, "mms-2": 1e-3, "cm/s2": 1e-2, "cms-2": 1e-2,
+    "gal": 1e-2, "g": STANDARD_GRAVITY_M_S2, "gn": STANDARD_GRAVITY_M_S2,
+    "g0": STANDARD_GRAVITY_M_S2, "g_n": STANDARD_GRAVITY_M_S2,
+}
+"""Acceleration units of a column header, normalised (:func:`column_unit`), in m s⁻² [-]."""
+
+TIME_UNITS: dict[str, float] = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6,
+                                "μs": 1e-6, "min": 60.0, "h": 3600.0}
+"""Time units of a column header, normalised, in seconds [-]."""
+
+_SUFFIX_UNITS = (("_mm_s2", "mm/s2"), ("_cm_s2", "cm/s2"), ("_m_s2", "m/s2"), ("_mm_s", "mm/s"),
+                 ("_m_s", "m/s"), ("_ms", "ms"), ("_mm", "mm"), ("_rad", "rad"), ("_hz", "hz"),
+                 ("_deg", "deg"), ("_g", "g"), ("_m", "m"), ("_s", "s"))
+"""Unit suffixes of a header without brackets, longest first (``acc_z_m_s2``)."""
+
+_AXIS_OF = {"az": "z", "ax": "x", "ay": "y"}
+
+_ACCELERATION_HELP = "m/s^2, mm/s^2, cm/s^2 or g (9.80665 m/s^2)"
+
+
+def _normalise_unit(text: str) -> str:
+    out = text.strip().lower().replace(" ", "").replace("**", "^").replace("*", "")
+    for old, new in (("²", "2"), ("⁻", "-"), ("·", ""), ("^", "")):
+        out = out.replace(old, new)
+    return out
+
+
+def column_unit(name: str) -> tuple[str, str | None]:
+    """Split a column header into its base name and its unit (normalised), if it has one.
+
+    A unit is read from brackets at the end (``az [g]``, ``az (m/s^2)``) or from a unit
+    suffix (``acc_z_m_s2``, ``time_ms``, ``eta1_m``). Normalised: lower case, no spaces,
+    ``^`` and ``**`` dropped, ``²`` → ``2`` (``m/s^2`` → ``m/s2``, ``m s^-2`` → ``ms-2``).
+
+    Parameters
+    ----------
+    name : str
+        The header cell.
+
+    Returns
+    -------
+    tuple of (str, str or None)
+        Base name (the whole name for a suffix form) and unit; None when none is written.
+    """
+    text = name.strip()
+    for left, right in (("[", "]"), ("(", ")")):
+        if text.endswith(right) and left in text:
+            i = text.rindex(left)
+            return text[:i].strip(), _normalise_unit(text[i + 1: -1])
+    lowered = text.lower()
+    for suffix, unit in _SUFFIX_UNITS:
+        if lowered.endswith(suffix) and len(lowered) > len(suffix):
+            return text, unit
+    return text, None
+
+
+def _factor(path: Path, name: str, kind: Literal["acceleration", "time"]) -> float:
+    """Factor to m s⁻² (acceleration) or s (time) of a column from its header unit."""
+    _, unit = column_unit(name)
+    table = ACCELERATION_UNITS if kind == "acceleration" else TIME_UNITS
+    if unit is None:
+        return 1.0
+    if unit in table:
+        return table[unit]
+    expected = (f"an acceleration unit: {_ACCELERATION_HELP}" if kind == "acceleration"
+                else "a time unit: s, ms, us, min or h")
+    hint = "a unit in the header is converted, never ignored"
+    if kind == "acceleration" and unit in TIME_UNITS or unit in ("m/s", "mm/s", "m", "mm"):
+        hint = f"{unit!r} is not an acceleration; choose an acceleration column"
+    raise validation.error(f"{path}: column {name!r}: unit", unit, expected, hint=hint,
+                           kind=DataFileError)
+
+
+def _is_time(name: str) -> bool:
+    base, unit = column_unit(name)
+    lowered = base.lower()
+    return lowered == "time_s" or lowered.startswith("time") or (
+        lowered == "t" and unit is not None)
+
+
+@dataclass(frozen=True)
+class RecordInfo:
+    """What :func:`evaluate_file` read from a CSV record (the samples are not kept).
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The file.
+    names : tuple of str
+        Column names in file order.
+    fs_hz : float
+        Sampling rate, from the time column or given [Hz].
+    time_column : str or None
+        Name of the time column, None for an index-only file.
+    n_samples : int
+        Number of data lines [-].
+    units : dict of str to float
+        For the time and each evaluated column, the factor its header unit was converted
+        with, to s or m s⁻² (1.0 when the header names no unit) [-].
+    """
+
+    path: Path
+    names: tuple[str, ...]
+    fs_hz: float
+    time_column: str | None
+    n_samples: int
+    units: Mapping[str, float]
+
+    @property
+    def duration_s(self) -> float:
+        """Record length n_samples / fs [s]."""
+        return self.n_samples / self.fs_hz
+
+
+def _open(path: Path) -> BinaryIO:
+    try:
+        return path.open("rb")
+    except FileNotFoundError:
+        raise DataFileError(f"{path}: file not found; expected a CSV file of accelerations"
+                            ) from None
+    except IsADirectoryError:
+        raise DataFileError(f"{path}: is a folder; expected a CSV file") from None
+    except OSError as exc:
+        raise DataFileError(f"{path}: cannot be read ({exc.strerror}); expected a readable "
+                            "CSV file") from None
+
+
+CHUNK_BYTES = 1 << 20
+"""Bytes of the file decoded and parsed at a time by :func:`evaluate_file` (1 MiB) [-]."""
+
+_BLANK_LINE = re.compile(r"\n[ \t\f\v]*\n")
+
+
+def _blocks(path: Path):  # noqa: ANN202 - a generator of (line numbers, content lines)
+    """Content lines of the file, streamed in blocks of about CHUNK_BYTES bytes.
+
+    Comment and blank lines are skipped; each block gives the line numbers (numpy array)
+    and the stripped lines. A block without comments or blank lines is split in C.
+    """
+    handle = _open(path)
+    with handle:
+        line_no, offset, rest = 1, 0, b""
+        while True:
+            try:
+                raw = handle.read(CHUNK_BYTES)
+            except OSError as exc:
+                raise DataFileError(f"{path}: cannot be read ({exc.strerror}); expected a "
+                                    "readable CSV file") from None
+            data = rest + raw
+            if raw:
+                cut = data.rfind(b"\n") + 1
+                if cut == 0:
+                    rest = data
+                    continue
+                data, rest = data[:cut], data[cut:]
+            elif not data:
+                return
+            else:
+                rest = b""
+            if offset == 0 and data.startswith(b"\xef\xbb\xbf"):    # a UTF-8 BOM
+                data, offset = data[3:], 3
+            try:
+                text = data.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                raise DataFileError(f"{path}: not a text file ({exc.reason} at byte "
+                                    f"{offset + exc.start}); expected a UTF-8 CSV file"
+                                    ) from None
+            offset += len(data)
+            lines = text.split("\n")
+            if lines and lines[-1] == "":
+                lines.pop()
+            if ("#" not in text and "\r" not in text and lines and lines[0].strip()
+                    and lines[-1].strip() and not _BLANK_LINE.search(text)):
+                numbers = np.arange(line_no, line_no + len(lines))
+            else:
+                kept = [(i, line.strip()) for i, line in enumerate(lines, start=line_no)
+                        if line.strip() and not line.lstrip().startswith("#")]
+                numbers = np.array([i for i, _ in kept], dtype=int)
+                lines = [line for _, line in kept]
+            line_no += text.count("\n") + (0 if text.endswith("\n") else 1)
+            if lines:
+                yield numbers, lines
+            if not raw:
+                return
+
+
+def _cell_value(path: Path, line_no: int, line: str, delimiter: str, names: tuple[str, ...],
+                j: int) -> float:
+    cells = _split(line, delimiter)
+    if len(cells) != len(names):
+        raise DataFileError(f"{path}: line {line_no}: {len(cells)} fields; expected "
+                            f"{len(names)} as in the header")
+    try:
+        value = float(cells[j])
+    except ValueError:
+        raise DataFileError(f"{path}: line {line_no}, column {names[j]!r}: {cells[j]!r} is "
+                            "not a number; expected a finite number") from None
+    if not math.isfinite(value):
+        raise DataFileError(f"{path}: line {line_no}, column {names[j]!r}: {cells[j]!r}; "
+                            "expected a finite number (no NaN or inf)")
+    return value
+
+
+@dataclass
+class _Layout:
+    names: tuple[str, ...]
+    delimiter: str
+    n: int
+    first: tuple[int, str] | None
+    last: tuple[int, str] | None
+
+
+def _scan(path: Path) -> _Layout:
+    """First pass: header, delimiter, number of data lines, first and last data line."""
+    names: tuple[str, ...] = ()
+    delimiter, n, first, last = ",", 0, None, None
+    for numbers, lines in _blocks(path):
+        if not names:
+            names, delimiter = _header(path, int(numbers[0]), lines[0])
+            numbers, lines = numbers[1:], lines[1:]
+            if not lines:
+                continue
+        if first is None:
+            first = (int(numbers[0]), lines[0])
+        last = (int(numbers[-1]), lines[-1])
+        n += len(lines)
+    if not names:
+        raise DataFileError(f"{path}: empty; expected a header line and data lines")
+    if not n:
+        raise DataFileError(f"{path}: header only, no data lines; expected one line per "
+                            "sample")
+    return _Layout(names, delimiter, n, first, last)
+
+
+def _header(path: Path, header_no: int, header: str) -> tuple[tuple[str, ...], str]:
+    """Column names and delimiter of the header line, checked."""
+    delimiter = next((d for d in _DELIMITERS if d in header), ",")
+    names = tuple(_split(header, delimiter))
+    for j, name in enumerate(names, start=1):
+        if not name:
+            raise DataFileError(f"{path}: line {header_no}: column {j} of the header is "
+                                "empty; expected a column name")
+        try:
+            float(name)
+        except ValueError:
+            pass
+        else:
+            raise DataFileError(f"{path}: line {header_no}: header cell {name!r} is a number; "
+                                "expected a header line of column names first")
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise DataFileError(f"{path}: line {header_no}: repeated column name(s) "
+                            f"{', '.join(map(repr, duplicates))}; expected unique names")
+    return names, delimiter
+
+
+def _chunks(path: Path, layout: _Layout, usecols: list[int]):  # noqa: ANN202 - generator
+    """Second pass: (line numbers, values of ``usecols``), a block of lines at a time."""
+    header = True
+    for numbers, lines in _blocks(path):
+        if header:
+            numbers, lines, header = numbers[1:], lines[1:], False
+            if not lines:
+                continue
+        yield numbers, _parse_batch(path, layout, usecols, numbers, lines)
+
+
+def _parse_batch(path: Path, layout: _Layout, usecols: list[int], numbers: np.ndarray,
+                 lines: list[str]) -> np.ndarray:
+    """Values of the selected columns; a cell elsewhere is not read (may be text)."""
+    names, delimiter = layout.names, layout.delimiter
+    expected = len(lines) * (len(names) - 1)
+    data = None
+    if sum(line.count(delimiter) for line in lines) == expected:
+        try:
+            data = np.loadtxt(lines, delimiter=delimiter, usecols=usecols, ndmin=2,
+                              dtype=float, comments=None)
+        except ValueError:
+            data = None
+    if data is None or data.shape != (len(lines), len(usecols)):
+        for line_no, line in zip(numbers, lines, strict=True):
+            for j in usecols:
+                _cell_value(path, int(line_no), line, delimiter, names, j)
+        raise DataFileError(f"{path}: lines {int(numbers[0])}-{int(numbers[-1])}: cannot be "
+                            "read as numbers; expected one finite number per selected column")
+    bad = ~np.isfinite(data)
+    if np.any(bad):
+        row, col = (int(i) for i in np.argwhere(bad)[0])
+        _cell_value(path, int(numbers[row]), lines[row], delimiter, names, usecols[col])
+    return data
+
+
+def _resolve(path: Path, names: tuple[str, ...], axis: str, name: str) -> int:
+    """Index of the column ``name``: the exact header, else the one whose base name it is."""
+    if name in names:
+        return names.index(name)
+    matches = [j for j, n in enumerate(names) if column_unit(n)[0] == name]
+    if len(matches) == 1:
+        return matches[0]
+    raise DataFileError(f"{path}: no column {name!r}; expected one of "
+                        + ", ".join(repr(n) for n in names))
+
+
 def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
                   columns: Mapping[str, str] | None = None) -> FileEvaluation:
-    """Read a CSV record and compute its comfort measures (EN 12299 [1], [2], [3]).
+    """Read a CSV record in chunks and compute its comfort measures ([1], [2], [3]).
+
+    The file is read twice, a block of :data:`CHUNK_BYTES` bytes at a time: a first pass
+    counts the data lines and reads the first and last times (the sampling rate), the
+    second parses only the time and the selected columns (other columns may hold
+    anything, e.g. text) and feeds them to
+    :class:`railride.timedomain.evaluate.RecordAccumulator`; memory is bounded by the chunk,
+    not the file. A unit in a selected column's header is converted (``az [g]``,
+    ``az [mm/s^2]``, ``acc_z_m_s2``, ``time [s]``, ``t [ms]``; :data:`ACCELERATION_UNITS`,
+    :data:`TIME_UNITS`, g = 9.80665 m s⁻²) or refused; a header without a unit is read in
+    m s⁻² (time in s).
 
     Parameters
     ----------
@@ -389,8 +703,8 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
         Sampling rate for a file without a time column [Hz].
     columns : mapping of str to str, optional
         Column names for "az" (vertical), "ax" and "ay" (longitudinal, lateral: both or
-        neither) [-]. "az" defaults to ``centre_acc_m_s2`` for a ``railride simulate``
-        file and is required otherwise.
+        neither), as in the header or without their unit [-]. "az" defaults to
+        ``centre_acc_m_s2`` for a ``railride simulate`` file and is required otherwise.
 
     Returns
     -------
@@ -400,10 +714,12 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
     Raises
     ------
     DataFileError
-        Any problem of :func:`read_acceleration_csv`, a named column that does not exist,
-        fewer samples than one 5 s window, or a sampling rate too low for the weighting.
+        An unreadable or malformed file, a selected value that is not a finite number
+        (naming line and column), a header unit that is not an acceleration (time) unit,
+        an unsorted or non-uniform time column, a named column that does not exist, fewer
+        samples than one 5 s window, or a sampling rate too low for the weighting.
     ParameterError
-        An unknown column key, or only one of "ax" and "ay".
+        An unknown column key, only one of "ax" and "ay", or a bad ``fs_hz``.
 
     References
     ----------
@@ -412,33 +728,110 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
     .. [3] ISO 2631-1:1997, Mechanical vibration and shock, clause 6.4.2.
     """
     chosen = _check_columns(columns)
-    record = read_acceleration_csv(path, fs_hz=fs_hz)
+    path = Path(path)
+    given = None if fs_hz is None else validation.positive_finite("fs_hz", fs_hz, "Hz")
+    layout = _scan(path)
+    names = layout.names
+    j_time = next((j for j, n in enumerate(names) if n.lower() == "time_s"), None)
+    if j_time is None:
+        j_time = next((j for j, n in enumerate(names) if _is_time(n)), None)
     if "az" not in chosen:
-        if SIMULATION_VERTICAL_COLUMN not in record.names:
+        if SIMULATION_VERTICAL_COLUMN not in names:
             raise DataFileError(
-                f"{record.path}: which column is the vertical acceleration? The file is not "
+                f"{path}: which column is the vertical acceleration? The file is not "
                 f"a 'railride simulate' output (no {SIMULATION_VERTICAL_COLUMN!r}); expected "
                 "--column az=NAME with NAME one of "
-                + ", ".join(repr(n) for n in record.names if n != record.time_column))
+                + ", ".join(repr(n) for j, n in enumerate(names) if j != j_time))
         chosen["az"] = SIMULATION_VERTICAL_COLUMN
-    for axis, name in chosen.items():
-        if name == record.time_column:
-            raise DataFileError(f"{record.path}: --column {axis}={name} is the time column; "
+    index = {axis: _resolve(path, names, axis, name) for axis, name in chosen.items()}
+    for axis, j in index.items():
+        if j == j_time:
+            raise DataFileError(f"{path}: --column {axis}={chosen[axis]} is the time column; "
                                 "expected an acceleration column")
-    arrays = {axis: record.column(name) for axis, name in chosen.items()}
-    fs = record.fs_hz
+    factor = {axis: _factor(path, names[j], "acceleration") for axis, j in index.items()}
+    units = {names[j]: factor[axis] for axis, j in index.items()}
+    n = layout.n
+    if j_time is None:
+        if given is None:
+            raise DataFileError(
+                f"{path}: no time column (none of {', '.join(map(repr, names))} is 'time_s' "
+                "or starts with 'time'); expected a time column in seconds or the sampling "
+                "rate (--fs)")
+        fs, t_first, step, t_factor = given, 0.0, 1.0 / given, 1.0
+    else:
+        t_factor = _factor(path, names[j_time], "time")
+        units[names[j_time]] = t_factor
+        assert layout.first is not None and layout.last is not None
+        if n < 2:
+            raise DataFileError(f"{path}: column {names[j_time]!r} has {n} sample; expected "
+                                "at least two samples to give a sampling rate")
+        t_first, t_last = (t_factor * _cell_value(path, ln, line, layout.delimiter, names,
+                                                  j_time)
+                           for ln, line in (layout.first, layout.last))
+        step = (t_last - t_first) / (n - 1)
+        fs = 1.0 / step if step > 0 else math.inf
+    axes_order = ("az",) if "ax" not in index else ("az", "ax", "ay")
+    usecols = [index[a] for a in axes_order] + ([] if j_time is None else [j_time])
+    accumulator = None
+    k, previous = 0, None
+    for line_nos, data in _chunks(path, layout, usecols):
+        if j_time is not None:       # content and times are checked before the rate
+            t = t_factor * data[:, -1]
+            _check_times(path, names[j_time], t, line_nos, previous, k, t_first,
+                         step if step > 0 else 1.0)
+            previous = float(t[-1])
+        if accumulator is None:
+            if step <= 0:           # unreachable: the check above names the bad line
+                continue
+            _check_rate(path, names, j_time, given, fs, n)
+            accumulator = RecordAccumulator(fs, tuple(_AXIS_OF[a] for a in axes_order))
+        accumulator.feed({_AXIS_OF[a]: factor[a] * data[:, c] for c, a in enumerate(axes_order)})
+        k += len(line_nos)
+    if accumulator is None:
+        raise DataFileError(f"{path}: column {names[j_time or 0]!r}: the last time is not "
+                            "after the first; expected strictly increasing times")
+    info = RecordInfo(path=path, names=names, fs_hz=fs,
+                      time_column=None if j_time is None else names[j_time], n_samples=n,
+                      units=units)
+    return FileEvaluation(path=path, columns=chosen, record=info, result=accumulator.finish())
+
+
+def _check_rate(path: Path, names: tuple[str, ...], j_time: int | None, given: float | None,
+                fs: float, n: int) -> None:
+    """The rate agrees with --fs, suits the weightings, and gives one 5 s window."""
+    if j_time is not None and given is not None and abs(given - fs) > FS_AGREEMENT_TOLERANCE * fs:
+        raise DataFileError(
+            f"{path}: fs_hz = {given:g} Hz but column {names[j_time]!r} gives {fs:.6g} Hz; "
+            f"expected agreement within {FS_AGREEMENT_TOLERANCE:.1%} (or omit --fs)")
     fs_min = max(digital.minimum_sample_rate_hz(w) for w in ("wb", "wd", "wk"))
     if fs < fs_min:
-        source = (f"from column {record.time_column!r}" if record.time_column else "given")
+        source = f"from column {names[j_time]!r}" if j_time is not None else "given"
         raise DataFileError(
-            f"{record.path}: sampling rate {fs:.6g} Hz ({source}) is too low for the "
-            f"comfort weightings; expected fs >= {fs_min:g} Hz (Wb/Wd/Wk reach 40 Hz = "
-            "0.4 fs)")
+            f"{path}: sampling rate {fs:.6g} Hz ({source}) is too low for the comfort "
+            f"weightings; expected fs >= {fs_min:g} Hz (Wb/Wd/Wk reach 40 Hz = 0.4 fs)")
     n_window = int(round(cc.EN12299_WINDOW_S * fs))
-    if record.n_samples < n_window:
+    if n < n_window:
         raise DataFileError(
-            f"{record.path}: {record.n_samples} samples ({record.duration_s:.4g} s at "
-            f"{fs:.6g} Hz); expected at least one {cc.EN12299_WINDOW_S:g} s window = "
-            f"{n_window} samples")
-    result = evaluate_acceleration(arrays["az"], fs, ax=arrays.get("ax"), ay=arrays.get("ay"))
-    return FileEvaluation(path=record.path, columns=chosen, record=record, result=result)
+            f"{path}: {n} samples ({n / fs:.4g} s at {fs:.6g} Hz); expected at least one "
+            f"{cc.EN12299_WINDOW_S:g} s window = {n_window} samples")
+
+
+def _check_times(path: Path, name: str, t: np.ndarray, line_nos: list[int],
+                 previous: float | None, k0: int, t_first: float, step: float) -> None:
+    """Strictly increasing and within 5 % of a step of t₀ + k·Δt, for one chunk."""
+    before = np.concatenate([[previous], t[:-1]]) if previous is not None else t[:-1]
+    after = t if previous is not None else t[1:]
+    bad = np.flatnonzero(after - before <= 0)
+    if bad.size:
+        i = int(bad[0]) + (0 if previous is not None else 1)
+        prior = float(before[int(bad[0])])
+        raise DataFileError(
+            f"{path}: line {line_nos[i]}, column {name!r}: time {float(t[i]):.9g} s after "
+            f"{prior:.9g} s; expected strictly increasing times (sorted, no repeats)")
+    deviation = np.abs(t - (t_first + step * np.arange(k0, k0 + t.size)))
+    i = int(np.argmax(deviation))
+    if deviation[i] > TIME_UNIFORMITY_TOLERANCE * step:
+        raise DataFileError(
+            f"{path}: line {line_nos[i]}, column {name!r}: time {float(t[i]):.9g} s is "
+            f"{deviation[i] / step:.3g} steps off the uniform grid of step {step:.6g} s; "
+            "expected uniformly sampled times (a missing or repeated sample?)")

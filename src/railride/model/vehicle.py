@@ -413,7 +413,7 @@ def load_vehicle(path: str | Path) -> Vehicle:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a UTF-8 BOM (Windows editors) is accepted
     except FileNotFoundError:
         raise VehicleFileError(f"{path}: no such vehicle file") from None
     except (OSError, UnicodeDecodeError) as exc:
