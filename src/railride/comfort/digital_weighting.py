@@ -115,6 +115,11 @@ class DigitalWeighting:
     def apply(self, signal: ArrayLike, axis: int = -1) -> np.ndarray:
         """Filter a signal causally (``scipy.signal.sosfilt``, zero initial state).
 
+        From rest, a constant in the signal (gravity) acts as a step at the first sample;
+        :func:`railride.timedomain.evaluate.weight_signal` starts in the steady state of
+        the first sample instead (the same as filtering ``signal - signal[0]`` from rest,
+        since every weighting's gain at 0 Hz is 0).
+
         Parameters
         ----------
         signal : array_like

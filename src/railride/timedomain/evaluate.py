@@ -113,7 +113,8 @@ class EvaluationResult:
     a_w_iso2631_m_s2 : float
         ISO 2631-1 Wk-weighted RMS of the vertical acceleration over the record [m s⁻²].
     a_rms_m_s2 : float
-        RMS of the unweighted vertical acceleration over the record [m s⁻²].
+        RMS of the unweighted vertical acceleration over the record, about its mean (an
+        offset such as gravity removed) [m s⁻²].
     a_wb_rms_m_s2 : float
         RMS of the Wb-weighted vertical acceleration over the record [m s⁻²].
     n_mv_eq72 : float
@@ -174,7 +175,7 @@ class EvaluationResult:
 
     @property
     def a_rms_m_s2(self) -> float:
-        """Unweighted RMS over the record [m s⁻²]."""
+        """Unweighted RMS over the record, about its mean [m s⁻²]."""
         return self.values["a_rms_m_s2"]  # type: ignore[return-value]
 
     @property
