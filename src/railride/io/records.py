@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, BinaryIO, Literal, get_args
@@ -445,7 +445,7 @@ def _factor(path: Path, name: str, kind: Literal["acceleration", "time"]) -> flo
     expected = (f"an acceleration unit: {_ACCELERATION_HELP}" if kind == "acceleration"
                 else "a time unit: s, ms, us, min or h")
     hint = "a unit in the header is converted, never ignored"
-    if kind == "acceleration" and unit in TIME_UNITS or unit in ("m/s", "mm/s", "m", "mm"):
+    if (kind == "acceleration" and unit in TIME_UNITS) or unit in ("m/s", "mm/s", "m", "mm"):
         hint = f"{unit!r} is not an acceleration; choose an acceleration column"
     raise validation.error(f"{path}: column {name!r}: unit", unit, expected, hint=hint,
                            kind=DataFileError)
@@ -511,7 +511,7 @@ CHUNK_BYTES = 1 << 20
 _BLANK_LINE = re.compile(r"\n[ \t\f\v]*\n")
 
 
-def _blocks(path: Path):  # noqa: ANN202 - a generator of (line numbers, content lines)
+def _blocks(path: Path) -> Iterator[tuple[np.ndarray, list[str]]]:
     """Content lines of the file, streamed in blocks of about CHUNK_BYTES bytes.
 
     Comment and blank lines are skipped; each block gives the line numbers (numpy array)
@@ -634,7 +634,8 @@ def _header(path: Path, header_no: int, header: str) -> tuple[tuple[str, ...], s
     return names, delimiter
 
 
-def _chunks(path: Path, layout: _Layout, usecols: list[int]):  # noqa: ANN202 - generator
+def _chunks(path: Path, layout: _Layout, usecols: list[int]
+            ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """Second pass: (line numbers, values of ``usecols``), a block of lines at a time."""
     header = True
     for numbers, lines in _blocks(path):
@@ -670,7 +671,7 @@ def _parse_batch(path: Path, layout: _Layout, usecols: list[int], numbers: np.nd
     return data
 
 
-def _resolve(path: Path, names: tuple[str, ...], axis: str, name: str) -> int:
+def _resolve(path: Path, names: tuple[str, ...], name: str) -> int:
     """Index of the column ``name``: the exact header, else the one whose base name it is."""
     if name in names:
         return names.index(name)
@@ -743,7 +744,7 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
                 "--column az=NAME with NAME one of "
                 + ", ".join(repr(n) for j, n in enumerate(names) if j != j_time))
         chosen["az"] = SIMULATION_VERTICAL_COLUMN
-    index = {axis: _resolve(path, names, axis, name) for axis, name in chosen.items()}
+    index = {axis: _resolve(path, names, name) for axis, name in chosen.items()}
     for axis, j in index.items():
         if j == j_time:
             raise DataFileError(f"{path}: --column {axis}={chosen[axis]} is the time column; "
