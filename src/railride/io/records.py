@@ -817,7 +817,7 @@ def _check_rate(path: Path, names: tuple[str, ...], j_time: int | None, given: f
             f"{cc.EN12299_WINDOW_S:g} s window = {n_window} samples")
 
 
-def _check_times(path: Path, name: str, t: np.ndarray, line_nos: list[int],
+def _check_times(path: Path, name: str, t: np.ndarray, line_nos: np.ndarray,
                  previous: float | None, k0: int, t_first: float, step: float) -> None:
     """Strictly increasing and within 5 % of a step of t₀ + k·Δt, for one chunk."""
     before = np.concatenate([[previous], t[:-1]]) if previous is not None else t[:-1]
