@@ -52,7 +52,11 @@ from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
 from railride.errors import DataFileError, ParameterError, describe
 from railride.io.files import write_csv
-from railride.timedomain.evaluate import EvaluationResult, RecordAccumulator
+from railride.timedomain.evaluate import (
+    MAX_ABS_ACCELERATION_M_S2,
+    EvaluationResult,
+    RecordAccumulator,
+)
 
 __all__ = ["ACCELERATION_UNITS", "AXES", "CHUNK_BYTES", "FS_AGREEMENT_TOLERANCE",
            "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN", "STANDARD_GRAVITY_M_S2",
@@ -671,6 +675,17 @@ def _parse_batch(path: Path, layout: _Layout, usecols: list[int], numbers: np.nd
     return data
 
 
+def _check_magnitude(path: Path, name: str, values: np.ndarray, numbers: np.ndarray) -> None:
+    """Accelerations (m s⁻²) within ±MAX_ABS_ACCELERATION_M_S2, naming the first line beyond."""
+    big = np.flatnonzero(~(np.abs(values) <= MAX_ABS_ACCELERATION_M_S2))
+    if big.size:
+        k = int(big[0])
+        raise validation.error(
+            f"{path}: line {int(numbers[k])}, column {name!r}", float(values[k]),
+            f"an acceleration within ±{MAX_ABS_ACCELERATION_M_S2:g} m/s^2", unit="m/s^2",
+            hint="check the column and its unit", kind=DataFileError)
+
+
 def _resolve(path: Path, names: tuple[str, ...], name: str) -> int:
     """Index of the column ``name``: the exact header, else the one whose base name it is."""
     if name in names:
@@ -786,7 +801,10 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
                 continue
             _check_rate(path, names, j_time, given, fs, n)
             accumulator = RecordAccumulator(fs, tuple(_AXIS_OF[a] for a in axes_order))
-        accumulator.feed({_AXIS_OF[a]: factor[a] * data[:, c] for c, a in enumerate(axes_order)})
+        chunk = {a: factor[a] * data[:, c] for c, a in enumerate(axes_order)}
+        for a, values in chunk.items():
+            _check_magnitude(path, names[index[a]], values, line_nos)
+        accumulator.feed({_AXIS_OF[a]: v for a, v in chunk.items()})
         k += len(line_nos)
     if accumulator is None:
         raise DataFileError(f"{path}: column {names[j_time or 0]!r}: the last time is not "

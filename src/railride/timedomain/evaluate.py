@@ -64,6 +64,7 @@ from numpy.typing import ArrayLike
 from scipy import signal as sps
 from scipy.signal import firwin, resample_poly, upfirdn
 
+from railride import validation
 from railride.comfort import constants as cc
 from railride.comfort import digital_weighting as digital
 from railride.comfort import registry, weighting
@@ -72,7 +73,8 @@ from railride.comfort.weighting import weighting_magnitude_squared
 from railride.errors import ParameterError, describe
 from railride.io.files import write_csv
 
-__all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "EvaluationResult", "RecordAccumulator",
+__all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "MAX_ABS_ACCELERATION_M_S2", "EvaluationResult",
+           "RecordAccumulator",
            "effective_weighting_response",
            "evaluate_acceleration", "oversampling_factor", "p95_of_windows",
            "periodogram_mean_square", "sperling_time_domain", "weight_signal", "window_rms"]
@@ -307,6 +309,9 @@ def _check_fs(fs_hz: float, field: str = "fs_hz") -> float:
 
 DEFAULT_WEIGHTING_RATE_HZ = 1000.0
 """Lowest rate at which the time-domain weighting filters run (see module notes) [Hz]."""
+
+MAX_ABS_ACCELERATION_M_S2 = 1e6
+"""Largest |sample| accepted, ≈ 10⁵ g: beyond any accelerometer, and squares stay finite."""
 
 _EDGE_PAD_SAMPLES = 16
 """Odd-reflection padding at each record end before resampling (> FIR half length 10) [-]."""
@@ -719,6 +724,12 @@ class RecordAccumulator:
             return
         for axis in self.axes:
             x = np.asarray(chunk[axis], dtype=float)
+            big = np.flatnonzero(~(np.abs(x) <= MAX_ABS_ACCELERATION_M_S2))
+            if big.size:
+                raise validation.error(
+                    f"a{axis}", float(x[big[0]]), f"finite samples within ±"
+                    f"{MAX_ABS_ACCELERATION_M_S2:g} m/s^2", unit="m/s^2",
+                    index=(self.n + int(big[0]),), hint="an acceleration; check the unit")
             if axis not in self.level:
                 self.level[axis] = float(x[0])
             y = x - self.level[axis]
