@@ -175,3 +175,12 @@ def test_streamed_memory_does_not_grow_with_the_record(tmp_path, monkeypatch):
     # a 4× longer file: the peak grows only by the window list (8 bytes per 5 s)
     assert peaks[1] < 1.25 * peaks[0]
     assert peaks[1] < 3 * 2**20
+
+
+def test_an_absurd_acceleration_is_refused_naming_line_and_column(tmp_path, z):
+    values = z.copy()
+    values[99] = 1e300                               # its square would overflow
+    path = write(tmp_path, "time_s,az", [t_of(z.size), values])
+    with pytest.raises(DataFileError, match=r"line 101, column 'az' = 1e\+300 m/s\^2: "
+                                            r"expected an acceleration within"):
+        records.evaluate_file(path, columns={"az": "az"})
