@@ -41,7 +41,7 @@ def test_sweep_over_the_general_parameters_matches_the_library(
         tmp_path, capsys, parameter, values, si, name, vehicle):
     out = tmp_path / "sweep.csv"
     args = ["sweep"] + ([vehicle] if vehicle else [])
-    code, stdout, err = run(capsys, *args, "--parameter", parameter, "--values", values,
+    code, _stdout, err = run(capsys, *args, "--parameter", parameter, "--values", values,
                             "--speed", "100", "-o", out)
     assert code == 0, err
     header, data = read(out)

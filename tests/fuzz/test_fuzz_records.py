@@ -144,9 +144,7 @@ def test_fs_option_is_one_line_or_plausible(tmp_path, fs, with_time):
 
 
 @pytest.mark.parametrize("fs", [
-    pytest.param(1e308, marks=pytest.mark.xfail(
-        strict=True, reason="issue 10: evaluate --fs 1e308 on a file without a time column "
-        "(OverflowError), being fixed on branch records")),
+    1e308,
     1e300, 1e-320])
 def test_absurd_sampling_rates_are_one_line(tmp_path, fs):
     text = "az\n" + "\n".join(f"{a:.9g}" for a in signal_m_s2(0)) + "\n"
@@ -158,8 +156,6 @@ OFFSETS = [9.80665, -9.81, 0.5, 2e-3, 100.0]
 """DC offsets: gravity either way up, a sensor bias, an unzeroed channel [m s⁻²]."""
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: a record with an offset (gravity, 9.81 "
-                   "m/s², acts as a step), being fixed on branch records")
 @settings(max_examples=budget(8))
 @given(offset=st.sampled_from(OFFSETS), seed=st.integers(0, 3))
 @example(offset=9.80665, seed=0)
@@ -177,8 +173,6 @@ def test_an_offset_does_not_change_the_result(tmp_path, offset, seed):
                 f"{key}: {b[key]!r} with an offset of {offset} m/s², {a[key]!r} without")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: a constant record (9.81 m/s²) gives a_w "
-                   "0.12 instead of about 0, being fixed on branch records")
 def test_a_constant_record_gives_no_vibration(tmp_path):
     outcome = evaluate(tmp_path, record_text(np.full(1000, 9.81)), "--column", "az=az")
     check_outcome(outcome, output_format="json")
@@ -191,8 +185,6 @@ UNIT_HEADERS = {"az [g]": 9.80665, "az [m/s^2]": 1.0, "az [m/s²]": 1.0, "az [mm
 """A vertical column named with its unit, and the factor to m s⁻² (None: not an acceleration)."""
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: a column's unit in its header ('az [g]') "
-                   "is ignored, being fixed on branch records")
 @settings(max_examples=budget(8))
 @given(header=st.sampled_from(sorted(UNIT_HEADERS)))
 @example(header="az [g]")
@@ -211,8 +203,6 @@ def test_a_unit_in_a_header_is_honoured_or_refused(tmp_path, header):
     assert math.isclose(a["n_mvz"], b["n_mvz"], rel_tol=1e-6), (header, a, b)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: evaluate refuses a file because of an "
-                   "unused text column, being fixed on branch records")
 def test_an_unused_text_column_is_ignored(tmp_path):
     az = signal_m_s2(2)
     body = "\n".join(f"{k / FS_HZ:.9g},{a:.9g},run-{k % 3}" for k, a in enumerate(az))

@@ -250,8 +250,6 @@ def test_broken_files_are_one_line(tmp_path, content):
     assert outcome.status == 2, outcome.describe()
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10: a vehicle file with a UTF-8 BOM is rejected, "
-                   "being fixed on branch records")
 def test_a_utf8_bom_is_read(tmp_path):
     path = tmp_path / "car.toml"
     path.write_bytes(b"\xef\xbb\xbf" + BASE.encode())

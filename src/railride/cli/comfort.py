@@ -115,7 +115,8 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     band = (fmin, fmax)
     vehicle = common.load(vehicle_file)
     name, unit = _sweep_parameter(parameter, vehicle)
-    numbers = [to_si(parameter, _number_or_text(item), unit) for item in common.parse_values(values)]
+    numbers = [to_si(parameter, _number_or_text(item), unit)
+               for item in common.parse_values(values)]
     result = parameter_sweep(vehicle, name, numbers, v, track=track_spectrum(track),
                              band_hz=band, rtol=rtol, progress=True)
     table = result.to_table(legacy_names=True)

@@ -59,6 +59,7 @@ from railride.timedomain.evaluate import (
 )
 
 __all__ = ["ACCELERATION_UNITS", "AXES", "CHUNK_BYTES", "FS_AGREEMENT_TOLERANCE",
+           "MAX_SAMPLE_RATE_HZ",
            "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN", "STANDARD_GRAVITY_M_S2",
            "TIME_UNIFORMITY_TOLERANCE", "TIME_UNITS", "AccelerationRecord", "Axis",
            "FileEvaluation", "RecordInfo", "column_unit", "evaluate_file",
@@ -815,6 +816,11 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
     return FileEvaluation(path=path, columns=chosen, record=info, result=accumulator.finish())
 
 
+MAX_SAMPLE_RATE_HZ = 100_000.0
+"""Highest sampling rate of a record [Hz]; above it the rate is surely a slip (a time
+column in ms read as s, say) and the 5 s window would not fit in memory."""
+
+
 def _check_rate(path: Path, names: tuple[str, ...], j_time: int | None, given: float | None,
                 fs: float, n: int) -> None:
     """The rate agrees with --fs, suits the weightings, and gives one 5 s window."""
@@ -828,6 +834,12 @@ def _check_rate(path: Path, names: tuple[str, ...], j_time: int | None, given: f
         raise DataFileError(
             f"{path}: sampling rate {fs:.6g} Hz ({source}) is too low for the comfort "
             f"weightings; expected fs >= {fs_min:g} Hz (Wb/Wd/Wk reach 40 Hz = 0.4 fs)")
+    if fs > MAX_SAMPLE_RATE_HZ:
+        source = f"from column {names[j_time]!r}" if j_time is not None else "given"
+        raise DataFileError(
+            f"{path}: sampling rate {fs:.6g} Hz ({source}); expected at most "
+            f"{MAX_SAMPLE_RATE_HZ:g} Hz (ride comfort ends at 80 Hz; an accelerometer "
+            "record of vehicle vibration is sampled at a few hundred Hz)")
     n_window = int(round(cc.EN12299_WINDOW_S * fs))
     if n < n_window:
         raise DataFileError(

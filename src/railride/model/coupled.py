@@ -139,7 +139,7 @@ class CoupledModel:
         np.multiply(w[:, None, None], stiff[1], out=z.imag)
         rows, cols = np.nonzero(mass)
         z.real[:, rows, cols] -= w[:, None] ** 2 * mass[rows, cols]
-        g = np.empty((w.size,) + force.shape[1:], dtype=complex)
+        g = np.empty((w.size, *force.shape[1:]), dtype=complex)
         g.real = force[0]
         np.multiply(w[:, None, None], force[1], out=g.imag)
         # the series laws (a few): s(ω)·B added to Re and Im, vectorised over frequency
@@ -435,7 +435,7 @@ def build_coupled(vehicle: Vehicle, modes: tuple[CarbodyMode, ...]) -> CoupledMo
 
 def _times_signs(h: np.ndarray, signs: np.ndarray) -> np.ndarray:
     """H Sᵀ for complex H (nf, nq, 4) and real axle signs S (2, 4), shape (nf, nq, 2)."""
-    out = np.empty(h.shape[:2] + (signs.shape[0],), dtype=complex)
+    out = np.empty((*h.shape[:2], signs.shape[0]), dtype=complex)
     out.real = h.real @ signs.T
     out.imag = h.imag @ signs.T
     return out
