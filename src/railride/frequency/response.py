@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 from railride.errors import ParameterError, describe
 from railride.frequency.geometric_filter import check_frequency, check_speed, filter_factors
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
+from railride.model.solve import solve_over_frequency
 from railride.model.vehicle import Vehicle
 
 __all__ = [
@@ -45,7 +46,7 @@ def _solve_subsystem(system: Subsystem, omega: np.ndarray) -> np.ndarray:
     w = omega[:, None, None]
     impedance = -(w**2) * system.mass + 1j * w * system.damping + system.stiffness
     forcing = 1j * w * system.input_damping + system.input_stiffness
-    return np.linalg.solve(impedance, forcing)
+    return solve_over_frequency(impedance, forcing, omega, f"{system.symmetry} system")
 
 
 @dataclass(frozen=True)

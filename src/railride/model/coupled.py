@@ -39,6 +39,7 @@ from railride.errors import ParameterError
 from railride.frequency.geometric_filter import ANTISYMMETRIC_MODE_SIGNS, SYMMETRIC_MODE_SIGNS
 from railride.model.carbody import CarbodyMode, shape_matrix
 from railride.model.elements import DynamicStiffness, Element
+from railride.model.solve import solve_over_frequency
 from railride.model.vehicle import Vehicle
 
 __all__ = ["MIRROR_TOLERANCE", "CoupledModel", "Route", "SplitBasis", "build_coupled"]
@@ -161,7 +162,8 @@ class CoupledModel:
             Angular frequencies [rad s⁻¹], shape (nf,).
         """
         laws, stiff, force = self._groups()
-        return np.linalg.solve(*self._impedance(omega, laws, stiff, force, self.mass))
+        return solve_over_frequency(*self._impedance(omega, laws, stiff, force, self.mass),
+                                    omega, "coupled vehicle model")
 
     def split_bases(self) -> tuple[SplitBasis, SplitBasis]:
         """The symmetric and antisymmetric coordinates (needs a symmetric vehicle)."""
@@ -222,7 +224,8 @@ class CoupledModel:
             m = wt * (t.T @ self.mass @ t)
             k = wt * np.einsum("ia,gij,jb->gab", t, stiff, t)
             g = wt * np.einsum("ia,gij,bj->gab", t, force, basis.signs)
-            p = np.linalg.solve(*self._impedance(omega, laws, k, g, m))
+            p = solve_over_frequency(*self._impedance(omega, laws, k, g, m), omega,
+                                     "split vehicle model")
             halves.append(np.einsum("ia,fab->fib", t, p))
         return halves[0], halves[1]
 
