@@ -177,22 +177,25 @@ def test_long_run_four_axles_is_memory_bounded() -> None:
 
 def test_errors_and_warnings() -> None:
     spectrum = track_spectrum("ore-b176-high")
-    with pytest.raises(ParameterError, match=r"length_m=-1.0 is invalid; expected a finite > 0"):
+    with pytest.raises(ParameterError,
+                       match=r"length_m = -1.0 m: expected a positive, finite value in m"):
         synthesize_profile(spectrum, -1.0)
-    with pytest.raises(ParameterError, match=r"wavelength_band_m=\(0.0, 200.0\) is invalid; "
+    with pytest.raises(ParameterError, match=r"wavelength_band_m = \(0.0, 200.0\): "
                                              r"expected a finite band"):
         synthesize_profile(spectrum, 100.0, wavelength_band_m=(0.0, 200.0))
-    with pytest.raises(ParameterError, match=r"seed=-3 is invalid; expected an int >= 0"):
+    with pytest.raises(ParameterError, match=r"seed = -3: expected an integer >= 0"):
         synthesize_profile(spectrum, 100.0, seed=-3)
-    with pytest.raises(ParameterError, match=r"n_components=0 is invalid; expected an int >= 1"):
+    with pytest.raises(ParameterError, match=r"n_components = 0: expected an integer >= 1"):
         synthesize_profile(spectrum, 100.0, n_components=0)
-    with pytest.raises(ParameterError, match=r"spectrum='ore-b176-high' is not a TrackSpectrum"):
+    with pytest.raises(ParameterError,
+                       match=r"spectrum = 'ore-b176-high': expected a TrackSpectrum"):
         synthesize_profile("ore-b176-high", 100.0)  # type: ignore[arg-type]
     with pytest.warns(AccuracyWarning, match=r"the profile repeats every 100.5 m, shorter than "
                                              r"length_m=1000 m"):
         synthesize_profile(spectrum, 1000.0, n_components=100, seed=1)
     profile = synthesize_profile(spectrum, 100.0, seed=1)
-    with pytest.raises(ParameterError, match=r"contains NaN or inf; expected finite positions"):
+    with pytest.raises(ParameterError,
+                       match=r"position_m = nan m at index 1: expected finite positions in m"):
         profile.elevation([0.0, np.nan])
 
 

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from railride.errors import ParameterError
+from railride.validation import error
 
 __all__ = [
     "BENDING_MODES", "eigenvalue", "mode_shape", "modal_mass", "modal_stiffness",
@@ -41,7 +41,7 @@ _PRINTED_FORM_UP_TO = 3  # eq 2 as printed for n <= 3 (today's numbers); stable 
 
 def _check_mode(n: int) -> int:
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise ParameterError(f"n = {n!r}: expected a bending-mode index, an integer >= 2")
+        raise error("n", n, "a bending-mode index, an integer >= 2")
     return int(n)
 
 
@@ -97,7 +97,7 @@ def mode_shape(n: int, x: ArrayLike, length: float, derivative: int = 0) -> np.n
         The eigenfunction (or derivative) at ``x``, unnormalised as printed in eq 2.
     """
     if derivative not in (0, 1, 2):
-        raise ParameterError(f"derivative = {derivative!r}: expected 0, 1 or 2")
+        raise error("derivative", derivative, "0, 1 or 2")
     beta = eigenvalue(n) / length
     gamma = _shape_coefficient(n)
     bx = beta * np.asarray(x, dtype=float)

@@ -32,11 +32,18 @@ from typing import Literal, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride.errors import AccuracyWarning, ParameterError
 from railride.track.spectra import (
     DEFAULT_WAVELENGTH_BAND_M,
     TrackSpectrum,
     wavelength_band_to_wavenumbers,
+)
+from railride.validation import (
+    error,
+    finite_array,
+    instance_of,
+    integer,
+    positive_finite,
 )
 
 __all__ = ["MAX_COMPONENTS", "TrackProfile", "TrackProfileLike", "synthesize_profile"]
@@ -102,18 +109,8 @@ class TrackProfile:
     def __post_init__(self) -> None:
         arrays = []
         for name in ("wavenumber_rad_m", "amplitude_m", "phase_rad"):
-            try:
-                array = np.array(getattr(self, name), dtype=np.float64)
-            except (TypeError, ValueError) as exc:
-                raise ParameterError(
-                    f"{name}={describe(getattr(self, name))} is not numeric; expected a 1-D "
-                    "array of floats"
-                ) from exc
-            if array.ndim != 1 or array.size == 0 or not np.isfinite(array).all():
-                raise ParameterError(
-                    f"{name} has shape {array.shape}; expected a non-empty 1-D array of "
-                    "finite floats"
-                )
+            unit = {"wavenumber_rad_m": "rad/m", "amplitude_m": "m", "phase_rad": "rad"}[name]
+            array = finite_array(name, getattr(self, name), unit, ndim=1, min_size=1).copy()
             array.setflags(write=False)
             object.__setattr__(self, name, array)
             arrays.append(array)
@@ -183,17 +180,7 @@ class TrackProfile:
         return c if derivative == 0 else 1j * self.wavenumber_rad_m * c
 
     def _evaluate(self, position_m: ArrayLike, derivative: _Derivative) -> NDArray[np.float64]:
-        try:
-            s = np.asarray(position_m, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ParameterError(
-                f"position_m={describe(position_m)} is not numeric; expected floats [m]"
-            ) from exc
-        if not np.isfinite(s).all():
-            raise ParameterError(
-                f"position_m={describe(position_m)} contains NaN or inf; expected finite "
-                "positions [m]"
-            )
+        s = finite_array("position_m", position_m, "m", what="positions")
         flat = s.ravel()
         out = np.empty(flat.shape)
         grid = self._uniform_grid()
@@ -260,7 +247,7 @@ def _check_seed(seed: object) -> int | None:
     if seed is None:
         return None
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ParameterError(f"seed={describe(seed)} is invalid; expected an int >= 0 or None")
+        raise error("seed", seed, "an integer >= 0 or None")
     return int(seed)
 
 
@@ -307,34 +294,19 @@ def synthesize_profile(
     .. [1] M. Shinozuka and G. Deodatis, Appl. Mech. Rev., vol. 44, no. 4, 1991.
     .. [2] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
     """
-    if not isinstance(spectrum, TrackSpectrum):
-        raise ParameterError(
-            f"spectrum={describe(spectrum)} is not a TrackSpectrum; expected the result of "
-            "railride.track.registry.track_spectrum()"
-        )
-    if isinstance(length_m, bool) or not isinstance(length_m, (int, float, np.number)):
-        raise ParameterError(f"length_m={describe(length_m)} is not a number; expected > 0 [m]")
-    length = float(length_m)
-    if not (math.isfinite(length) and length > 0.0):
-        raise ParameterError(f"length_m={describe(length_m)} is invalid; expected a finite > 0 [m]")
+    instance_of("spectrum", spectrum, TrackSpectrum,
+                "a TrackSpectrum, the result of railride.track.registry.track_spectrum()")
+    length = positive_finite("length_m", length_m, "m")
     omega_lo, omega_hi = wavelength_band_to_wavenumbers(wavelength_band_m)
     if omega_lo <= 0.0 or math.isinf(omega_hi):
-        raise ParameterError(
-            f"wavelength_band_m={describe(wavelength_band_m)} is invalid; expected a finite "
-            "band 0 < shortest < longest < inf [m]"
-        )
+        raise error("wavelength_band_m", wavelength_band_m,
+                    "a finite band 0 < shortest < longest < inf in m")
     band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
     needed = max(1, math.ceil((omega_hi - omega_lo) * length / (2.0 * math.pi) - 1e-9))
     if n_components is None:
         count = needed
     else:
-        if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)):
-            raise ParameterError(
-                f"n_components={describe(n_components)} is not an int; expected an int >= 1"
-            )
-        count = int(n_components)
-        if count < 1:
-            raise ParameterError(f"n_components={count} is invalid; expected an int >= 1")
+        count = integer("n_components", n_components, minimum=1)
         if count < needed:
             warnings.warn(
                 f"n_components={count} < {needed}: the profile repeats every "
