@@ -61,9 +61,9 @@ def test_seed_drawn_when_not_given_is_recorded_and_reproduces():
     (dict(wavelength_band_m=5.0), r"wavelength_band_m = 5.0: expected \(shortest, longest\)"),
     (dict(wavelength_band_m=(0.5, 100.0), fs_hz=100.0),
      r"shortest wavelength 0.5 m at 30.0 m/s is 60 Hz, not resolved"),
-    (dict(duration_s=-1.0), r"duration_s = -1.0: expected a positive, finite value \[s\]"),
-    (dict(run_in_s=float("nan")), r"run_in_s = nan: expected a finite duration >= 0"),
-    (dict(seed=-2), r"seed=-2 is invalid"),
+    (dict(duration_s=-1.0), r"duration_s = -1.0 s: expected a positive, finite value in s"),
+    (dict(run_in_s=float("nan")), r"run_in_s = nan s: expected a non-negative, finite value in s"),
+    (dict(seed=-2), r"seed = -2: expected an integer >= 0"),
 ])
 def test_rejects_bad_input(kwargs, match):
     args = dict(track="ore-b176-high", duration_s=1.0, run_in_s=0.1)

@@ -309,13 +309,13 @@ class Banded(HarmonicProfile):
     (dict(speed_m_s=-1.0), r"speed_m_s = -1.0 m/s: expected a positive, finite speed"),
     (dict(speed_m_s=float("nan")), r"speed_m_s = nan m/s"),
     (dict(speed_m_s=[10.0, 20.0]), r"speed_m_s = \[10.0, 20.0\]: expected one speed"),
-    (dict(duration_s=0.0), r"duration_s = 0.0: expected a positive, finite value \[s\]"),
-    (dict(duration_s="long"), r"duration_s = 'long': expected a number \[s\]"),
-    (dict(fs_hz=float("inf")), r"fs_hz = inf: expected a positive, finite value \[Hz\]"),
+    (dict(duration_s=0.0), r"duration_s = 0.0 s: expected a positive, finite value in s"),
+    (dict(duration_s="long"), r"duration_s = 'long': expected a positive, finite value in s"),
+    (dict(fs_hz=float("inf")), r"fs_hz = inf Hz: expected a positive, finite value in Hz"),
     (dict(duration_s=0.004), r"expected at least 2 samples"),
     (dict(x_m=[30.0]), r"x_m = 30.0 m: expected abscissae between 0 .* 26.4 m"),
     (dict(x_m=[-0.1]), r"x_m = -0.1 m"),
-    (dict(run_in_s=-1.0), r"run_in_s = -1.0: expected a finite duration >= 0 \[s\]"),
+    (dict(run_in_s=-1.0), r"run_in_s = -1.0 s: expected a non-negative, finite value in s"),
     (dict(start_position_m=float("inf")), r"start_position_m = inf"),
     (dict(profile=object()), r"profile = .*: expected an object with elevation"),
     (dict(vehicle="coach"), r"vehicle = 'coach': expected a railride Vehicle or VehicleModel"),
@@ -352,10 +352,14 @@ def test_bad_profile_output(model):
 
 
 @pytest.mark.parametrize(("time_s", "eta", "match"), [
-    (np.array([0.0, 0.01, 0.03]), np.zeros((4, 3)), r"time_s: expected increasing, uniformly"),
-    (np.array([0.0]), np.zeros((4, 1)), r"time_s: expected a finite 1-D array of at least 2"),
-    (np.arange(5) / 100, np.zeros((3, 5)), r"eta: expected shape \(4, 5\) .* got \(3, 5\)"),
-    (np.arange(5) / 100, np.full((4, 5), np.inf), r"eta: expected finite values \[m\]"),
+    (np.array([0.0, 0.01, 0.03]), np.zeros((4, 3)),
+     r"(?s)time_s = .*: expected increasing, uniformly"),
+    (np.array([0.0]), np.zeros((4, 1)),
+     r"(?s)time_s = .*: expected a 1-D array of at least 2 times"),
+    (np.arange(5) / 100, np.zeros((3, 5)),
+     r"(?s)eta = .*: expected an array of shape \(4, 5\) .* got shape \(3, 5\)"),
+    (np.arange(5) / 100, np.full((4, 5), np.inf),
+     r"eta = inf m at index \(0, 0\): expected finite values in m"),
 ])
 def test_simulate_axle_inputs_rejects_bad_input(model, time_s, eta, match):
     with pytest.raises(ParameterError, match=match):

@@ -17,18 +17,18 @@ import os
 import secrets
 from collections.abc import Sequence
 
-from railride.errors import ParameterError, describe
+from railride import validation as check
 from railride.model.assembly import VehicleModel
 from railride.model.vehicle import Vehicle
 from railride.timedomain.result import SimulationResult
 from railride.timedomain.simulate import (
     _as_model,
     _check_band_values,
-    _positive_finite,
+    _output_abscissae,
+    _record_samples,
+    _run,
     _run_in,
-    _scalar_speed,
     check_samples,
-    simulate,
 )
 from railride.track.profile import synthesize_profile
 from railride.track.registry import track_spectrum
@@ -90,20 +90,20 @@ def simulate_on_track(vehicle: Vehicle | VehicleModel,
         whose shortest wavelength is not resolved at ``fs_hz``.
     """
     model = _as_model(vehicle)
-    speed = _scalar_speed(speed_m_s)
-    duration = _positive_finite("duration_s", duration_s, "s")
-    fs = _positive_finite("fs_hz", fs_hz, "Hz")
+    speed = check.speed_m_s("speed_m_s", speed_m_s)
+    duration = check.positive_finite("duration_s", duration_s, "s")
+    fs = check.positive_finite("fs_hz", fs_hz, "Hz")
+    n_out = _record_samples(duration, fs)
     spectrum = track if isinstance(track, TrackSpectrum) else _spectrum(track)
     try:
         band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
     except (TypeError, ValueError, IndexError):
-        raise ParameterError(
-            f"wavelength_band_m = {describe(wavelength_band_m)}: expected (shortest, "
-            "longest) wavelengths [m]"
-        ) from None
+        raise check.error("wavelength_band_m", wavelength_band_m,
+                          "(shortest, longest) wavelengths in m") from None
     _check_band_values(band, speed, fs)
     run_in = _run_in(model, run_in_s)
     check_samples(duration, run_in, fs)
+    x_out = _output_abscissae(model, x_m)
     if seed is None:
         seed = secrets.randbelow(SEED_LIMIT)
     body = model.vehicle
@@ -112,14 +112,11 @@ def simulate_on_track(vehicle: Vehicle | VehicleModel,
     start = PROFILE_MARGIN_M + spread + speed * run_in
     profile_length = speed * (run_in + duration) + 2 * (spread + PROFILE_MARGIN_M)
     profile = synthesize_profile(spectrum, profile_length, wavelength_band_m=band, seed=seed)
-    return simulate(model, profile, speed, duration_s=duration, fs_hz=fs, x_m=x_m,
-                    start_position_m=start, run_in_s=run_in, progress=progress)
+    # Every argument is checked above: run the simulation without checking them again.
+    return _run(model, profile, speed, n_out, fs, x_out, start, run_in, progress)
 
 
 def _spectrum(track: object) -> TrackSpectrum:
     if not isinstance(track, (str, os.PathLike)):
-        raise ParameterError(
-            f"track = {describe(track)}: expected a TrackSpectrum, a track name or a CSV "
-            "file"
-        )
+        raise check.error("track", track, "a TrackSpectrum, a track name or a CSV file")
     return track_spectrum(track)

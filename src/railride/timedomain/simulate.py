@@ -48,12 +48,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 from tqdm import tqdm
 
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride import validation as check
+from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency.geometric_filter import (
     ANTISYMMETRIC_MODE_SIGNS,
     SYMMETRIC_MODE_SIGNS,
     axle_positions,
-    check_speed,
 )
 from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
@@ -146,46 +146,23 @@ def _as_model(vehicle: Vehicle | VehicleModel) -> VehicleModel:
         return vehicle
     if isinstance(vehicle, Vehicle):
         return assemble_model(vehicle)
-    raise ParameterError(
-        f"vehicle = {describe(vehicle)}: expected a railride Vehicle or VehicleModel"
-    )
+    raise check.error("vehicle", vehicle, "a railride Vehicle or VehicleModel")
 
 
 def _run_in(model: VehicleModel, run_in_s: float | None) -> float:
     """The run-in [s]: ``run_in_s`` checked, or :func:`default_run_in` if None."""
     if run_in_s is None:
         return default_run_in(model)
-    run_in = float(run_in_s)
-    if not math.isfinite(run_in) or run_in < 0:
-        raise ParameterError(
-            f"run_in_s = {describe(run_in_s)}: expected a finite duration >= 0 [s]"
-        )
-    return run_in
+    return check.non_negative_finite("run_in_s", run_in_s, "s")
 
 
-def _positive_finite(field: str, value: object, unit: str) -> float:
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ParameterError(f"{field} = {describe(value)}: expected a number [{unit}]") from None
-    if not math.isfinite(number) or number <= 0:
-        raise ParameterError(
-            f"{field} = {describe(value)}: expected a positive, finite value [{unit}]"
-        )
-    return number
-
-
-def _scalar_speed(speed_m_s: float) -> float:
-    if np.ndim(speed_m_s) != 0:
-        raise ParameterError(f"speed_m_s = {describe(speed_m_s)}: expected one speed [m/s]")
-    try:
-        return float(check_speed(speed_m_s, field="speed_m_s"))
-    except (TypeError, ValueError) as exc:
-        if isinstance(exc, ParameterError):
-            raise
-        raise ParameterError(
-            f"speed_m_s = {describe(speed_m_s)}: expected a positive, finite speed [m/s]"
-        ) from None
+def _record_samples(duration: float, fs: float) -> int:
+    """The number of output samples, round(duration fs), checked to be at least 2."""
+    n_out = int(round(duration * fs))
+    if n_out < 2:
+        raise check.error("duration_s", duration, f"at least 2 samples at fs_hz = {fs:g} Hz",
+                          unit="s")
+    return n_out
 
 
 def _output_abscissae(model: VehicleModel, x_m: Sequence[float]) -> np.ndarray:
@@ -193,15 +170,11 @@ def _output_abscissae(model: VehicleModel, x_m: Sequence[float]) -> np.ndarray:
     try:
         extra = np.asarray(x_m, dtype=float).ravel()
     except (TypeError, ValueError):
-        raise ParameterError(
-            f"x_m = {describe(x_m)}: expected a sequence of abscissae [m]"
-        ) from None
+        raise check.error("x_m", x_m, "a sequence of abscissae in m") from None
     bad = ~np.isfinite(extra) | (extra < 0) | (extra > length)
     if np.any(bad):
-        raise ParameterError(
-            f"x_m = {describe(extra[bad][0].item())} m: expected abscissae between 0 (rear "
-            f"end) and the carbody length {length} m"
-        )
+        raise check.error("x_m", extra[bad][0].item(), "abscissae between 0 (rear end) and "
+                          f"the carbody length {length} m", unit="m")
     l1, l2 = model.bogie_abscissae
     return np.concatenate([[length / 2, l1, l2], extra])
 
@@ -413,29 +386,28 @@ def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m
         band whose highest frequency V/λ_min reaches fs/2.
     """
     model = _as_model(vehicle)
-    speed = _scalar_speed(speed_m_s)
-    duration = _positive_finite("duration_s", duration_s, "s")
-    fs = _positive_finite("fs_hz", fs_hz, "Hz")
-    n_out = int(round(duration * fs))
-    if n_out < 2:
-        raise ParameterError(
-            f"duration_s = {duration_s!r} at fs_hz = {fs_hz!r}: expected at least 2 samples"
-        )
-    s0 = float(start_position_m)
-    if not math.isfinite(s0):
-        raise ParameterError(
-            f"start_position_m = {describe(start_position_m)}: expected a finite position [m]"
-        )
+    speed = check.speed_m_s("speed_m_s", speed_m_s)
+    duration = check.positive_finite("duration_s", duration_s, "s")
+    fs = check.positive_finite("fs_hz", fs_hz, "Hz")
+    n_out = _record_samples(duration, fs)
+    s0 = check.finite("start_position_m", start_position_m, "m")
     run_in = _run_in(model, run_in_s)
     check_samples(duration, run_in, fs)
     if not (callable(getattr(profile, "elevation", None))
             and callable(getattr(profile, "slope", None))):
-        raise ParameterError(
-            f"profile = {describe(profile)}: expected an object with elevation(position_m) "
-            "and slope(position_m) methods"
-        )
+        raise check.error("profile", profile, "an object with elevation(position_m) and "
+                          "slope(position_m) methods")
     _check_band(profile, speed, fs)
     x_out = _output_abscissae(model, x_m)
+    return _run(model, profile, speed, n_out, fs, x_out, s0, run_in, progress)
+
+
+def _run(model: VehicleModel, profile: TrackProfileLike, speed: float, n_out: int, fs: float,
+         x_out: np.ndarray, s0: float, run_in: float, progress: bool) -> SimulationResult:
+    """Run :func:`simulate` on arguments its callers have checked.
+
+    Speed [m s⁻¹], sampling rate [Hz], start position s0 [m] and run-in [s] are trusted.
+    """
     n_run = int(math.ceil(run_in * fs - 1e-9))
     d = axle_positions(model.vehicle.carbody.bogie_semi_spacing,
                        model.vehicle.bogie.semi_wheelbase)
@@ -501,26 +473,18 @@ def simulate_axle_inputs(vehicle: Vehicle | VehicleModel, speed_m_s: float, time
         Outputs at the centre, above bogies 1 and 2, then at ``x_m``.
     """
     model = _as_model(vehicle)
-    speed = _scalar_speed(speed_m_s)
-    t = np.asarray(time_s, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
-        raise ParameterError(
-            f"time_s: expected a finite 1-D array of at least 2 times [s], got shape {t.shape}"
-        )
+    speed = check.speed_m_s("speed_m_s", speed_m_s)
+    t = check.finite_array("time_s", time_s, "s", ndim=1, min_size=2, what="times")
     step = (t[-1] - t[0]) / (t.size - 1)
     if step <= 0 or np.max(np.abs(np.diff(t) - step)) > 1e-6 * step:
-        raise ParameterError("time_s: expected increasing, uniformly spaced sample times [s]")
+        raise check.error("time_s", time_s, "increasing, uniformly spaced sample times in s")
     arrays = []
     for name, value, unit in (("eta", eta, "m"), ("eta_dot", eta_dot, "m/s")):
-        arr = np.asarray(value, dtype=float)
+        arr = check.number_array(name, value, unit, allow_infinite=True)
         if arr.shape != (4, t.size):
-            raise ParameterError(
-                f"{name}: expected shape (4, {t.size}) (axles 1..4 by time) [{unit}], "
-                f"got {arr.shape}"
-            )
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{name}: expected finite values [{unit}]")
-        arrays.append(arr)
+            raise check.error(name, value, f"an array of shape (4, {t.size}) (axles 1..4 by "
+                              f"time) in {check.unit_label(unit)}", hint=f"got shape {arr.shape}")
+        arrays.append(check.finite_array(name, arr, unit))
     x_out = _output_abscissae(model, x_m)
 
     def inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
