@@ -78,7 +78,7 @@ def test_simulate_length_and_refusals(tmp_path, capsys):
     assert code == 2 and "exactly one of --duration S and --length M" in err
     code, _, err = run(capsys, "simulate", "--speed", "300", "--fs", "100", "--duration", "5",
                        "-o", tmp_path / "x.csv")
-    assert code == 2 and "expected --fs > 166.7 Hz" in err
+    assert code == 2 and "fs_hz = 100.0 Hz: expected a rate above 166.7 Hz" in err
     code, _, err = run(capsys, "simulate", "--speed", "100", "--duration", "5",
                        "--wavelengths", "5-10", "-o", tmp_path / "x.csv")
     assert code == 2 and "expected MIN:MAX in metres" in err

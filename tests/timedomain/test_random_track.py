@@ -58,9 +58,11 @@ def test_seed_drawn_when_not_given_is_recorded_and_reproduces():
 @pytest.mark.parametrize(("kwargs", "match"), [
     (dict(track=3), r"track = 3: expected a TrackSpectrum, a track name or a CSV file"),
     (dict(track="no-such-track"), r"no-such-track"),
-    (dict(wavelength_band_m=5.0), r"wavelength_band_m = 5.0: expected \(shortest, longest\)"),
+    (dict(wavelength_band_m=5.0),
+     r"wavelength_band_m = 5.0: expected a pair \(shortest, longest\)"),
     (dict(wavelength_band_m=(0.5, 100.0), fs_hz=100.0),
-     r"shortest wavelength 0.5 m at 30.0 m/s is 60 Hz, not resolved"),
+     r"fs_hz = 100.0 Hz: expected a rate above 120 Hz; .*shortest wavelength 0.5 m at 30.0 "
+     r"m/s is 60 Hz, not resolved"),
     (dict(duration_s=-1.0), r"duration_s = -1.0 s: expected a positive, finite value in s"),
     (dict(run_in_s=float("nan")), r"run_in_s = nan s: expected a non-negative, finite value in s"),
     (dict(seed=-2), r"seed = -2: expected an integer >= 0"),

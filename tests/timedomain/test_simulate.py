@@ -320,7 +320,8 @@ class Banded(HarmonicProfile):
     (dict(profile=object()), r"profile = .*: expected an object with elevation"),
     (dict(vehicle="coach"), r"vehicle = 'coach': expected a railride Vehicle or VehicleModel"),
     (dict(profile=Banded(1e-3, 1.0), speed_m_s=60.0, fs_hz=100.0),
-     r"shortest wavelength 1.0 m at 60.0 m/s is 60 Hz, not resolved .* expected fs_hz > 120"),
+     r"fs_hz = 100.0 Hz: expected a rate above 120 Hz; .*shortest wavelength 1.0 m at 60.0 "
+     r"m/s is 60 Hz, not resolved"),
 ])
 def test_simulate_rejects_bad_input(model, kwargs, match):
     args = dict(vehicle=model, profile=HarmonicProfile(1e-3, 0.5), speed_m_s=30.0,

@@ -11,7 +11,6 @@ Sperling and ISO 2631-1 measures (:func:`railride.timedomain.evaluate.evaluate_a
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -37,10 +36,7 @@ def _wavelengths(text: str) -> tuple[float, float]:
     except ValueError:
         raise click.BadParameter(f"{text!r}: expected MIN:MAX in metres, e.g. 1:200",
                                  param_hint="'--wavelengths'") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise click.BadParameter(f"{text!r}: expected 0 < MIN < MAX (finite, metres)",
-                                 param_hint="'--wavelengths'")
-    return lo, hi
+    return lo, hi  # railride.track.profile.synthesis_band checks the band
 
 
 @click.command(name="simulate")
@@ -76,11 +72,6 @@ def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float 
         duration = common.positive_float("--length", length_m, "m") / v  # type: ignore[arg-type]
     fs = common.positive_float("--fs", fs_hz, "Hz")
     band = _wavelengths(wavelengths)
-    if v / band[0] >= fs / 2:
-        raise click.BadParameter(
-            f"{fs:g} Hz: the shortest wavelength {band[0]:g} m at {speed:g} km/h is "
-            f"{v / band[0]:.4g} Hz, above the Nyquist frequency; expected --fs > "
-            f"{2 * v / band[0]:.4g} Hz or a longer MIN in --wavelengths", param_hint="'--fs'")
     result = simulate_on_track(common.load(vehicle_file), track, v, duration_s=duration,
                                fs_hz=fs, seed=seed, wavelength_band_m=band, progress=True)
     profile = result.profile

@@ -30,7 +30,7 @@ from railride.timedomain.simulate import (
     _run_in,
     check_samples,
 )
-from railride.track.profile import synthesize_profile
+from railride.track.profile import synthesis_band, synthesize_profile
 from railride.track.registry import track_spectrum
 from railride.track.spectra import DEFAULT_WAVELENGTH_BAND_M, TrackSpectrum
 
@@ -95,11 +95,8 @@ def simulate_on_track(vehicle: Vehicle | VehicleModel,
     fs = check.positive_finite("fs_hz", fs_hz, "Hz")
     n_out = _record_samples(duration, fs)
     spectrum = track if isinstance(track, TrackSpectrum) else _spectrum(track)
-    try:
-        band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
-    except (TypeError, ValueError, IndexError):
-        raise check.error("wavelength_band_m", wavelength_band_m,
-                          "(shortest, longest) wavelengths in m") from None
+    synthesis_band(wavelength_band_m)
+    band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
     _check_band_values(band, speed, fs)
     run_in = _run_in(model, run_in_s)
     check_samples(duration, run_in, fs)

@@ -436,11 +436,10 @@ def _check_band_values(band: ArrayLike, speed: float, fs: float) -> None:
     lmin = float(np.min(band))
     f_top = speed / lmin
     if f_top >= fs / 2:
-        raise ParameterError(
-            f"fs_hz = {fs!r}: the profile's shortest wavelength {lmin!r} m at {speed!r} m/s "
-            f"is {f_top:.4g} Hz, not resolved below the Nyquist frequency {fs / 2:.4g} Hz; "
-            f"expected fs_hz > {2 * f_top:.4g} Hz"
-        )
+        raise check.error("fs_hz", fs, f"a rate above {2 * f_top:.4g} Hz", unit="Hz",
+                          hint=f"the profile's shortest wavelength {lmin!r} m at {speed!r} m/s "
+                          f"is {f_top:.4g} Hz, not resolved below the Nyquist frequency "
+                          f"{fs / 2:.4g} Hz")
 
 
 def simulate_axle_inputs(vehicle: Vehicle | VehicleModel, speed_m_s: float, time_s: ArrayLike,

@@ -46,7 +46,8 @@ from railride.validation import (
     positive_finite,
 )
 
-__all__ = ["MAX_COMPONENTS", "TrackProfile", "TrackProfileLike", "synthesize_profile"]
+__all__ = ["MAX_COMPONENTS", "TrackProfile", "TrackProfileLike", "synthesis_band",
+           "synthesize_profile"]
 
 MAX_COMPONENTS = 20_000_000
 """Most harmonic components of one synthetic profile (~1 GB of tables) [-]."""
@@ -251,6 +252,26 @@ def _check_seed(seed: object) -> int | None:
     return int(seed)
 
 
+def synthesis_band(wavelength_band_m: tuple[float, float]) -> tuple[float, float]:
+    """Check a band a profile can be drawn over; return its wavenumbers (Ω_lo, Ω_hi).
+
+    Parameters
+    ----------
+    wavelength_band_m : tuple of float
+        ``(lmin, lmax)``, ``0 < lmin < lmax < inf`` [m].
+
+    Returns
+    -------
+    tuple of float
+        ``(2 pi/lmax, 2 pi/lmin)`` [rad m⁻¹].
+    """
+    omega_lo, omega_hi = wavelength_band_to_wavenumbers(wavelength_band_m)
+    if omega_lo <= 0.0 or math.isinf(omega_hi):
+        raise error("wavelength_band_m", wavelength_band_m,
+                    "a finite band 0 < shortest < longest < inf in m")
+    return omega_lo, omega_hi
+
+
 def synthesize_profile(
     spectrum: TrackSpectrum,
     length_m: float,
@@ -297,10 +318,7 @@ def synthesize_profile(
     instance_of("spectrum", spectrum, TrackSpectrum,
                 "a TrackSpectrum, the result of railride.track.registry.track_spectrum()")
     length = positive_finite("length_m", length_m, "m")
-    omega_lo, omega_hi = wavelength_band_to_wavenumbers(wavelength_band_m)
-    if omega_lo <= 0.0 or math.isinf(omega_hi):
-        raise error("wavelength_band_m", wavelength_band_m,
-                    "a finite band 0 < shortest < longest < inf in m")
+    omega_lo, omega_hi = synthesis_band(wavelength_band_m)
     band = (float(wavelength_band_m[0]), float(wavelength_band_m[1]))
     needed = max(1, math.ceil((omega_hi - omega_lo) * length / (2.0 * math.pi) - 1e-9))
     if n_components is None:
