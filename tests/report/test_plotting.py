@@ -175,7 +175,7 @@ def test_bad_inputs_are_parameter_errors():
                                track_spectrum("ore-b176-high"))
     with pytest.raises(ParameterError, match="expected one speed"):
         plotting.plot_acceleration_psd(spectra)
-    with pytest.raises(ParameterError, match="scale = 'loglog': expected 'linear' or 'log'"):
+    with pytest.raises(ParameterError, match="scale = 'loglog': expected one of 'linear', 'log'"):
         plotting.plot_acceleration_psd(spectra, scale="loglog")
     with pytest.raises(ParameterError, match="expected 3 matplotlib Axes"):
         plotting.plot_response_functions(carbody_response(coach, F, [V]), axes=[new_axes()])

@@ -42,8 +42,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
+from railride import validation as check
 from railride.comfort import constants as cc
-from railride.errors import ParameterError, describe
 from railride.frequency.geometric_filter import GeometricFilter
 from railride.frequency.psd import ResponseSpectra, reference_points
 from railride.frequency.response import CarbodyResponse, PartialResponse
@@ -112,16 +112,13 @@ _LOG_DECADES = 4.0
 
 # --------------------------------------------------------------------------- checks
 def _check(value: object, kind: type, field: str, source: str) -> None:
-    if not isinstance(value, kind):
-        raise ParameterError(f"{field} = {describe(value)}: expected a {kind.__name__} "
-                             f"(from {source})")
+    check.instance_of(field, value, kind, f"a {kind.__name__} (from {source})")
 
 
 def _one_speed(speed_m_s: np.ndarray, field: str) -> float:
     speed = np.asarray(speed_m_s, dtype=float)
     if speed.size != 1:
-        raise ParameterError(f"{field}.speed_m_s = {describe(speed.tolist())} m/s: expected "
-                             "one speed [m/s]")
+        raise check.error(f"{field}.speed_m_s", speed.tolist(), "one speed in m/s")
     return float(speed.ravel()[0])
 
 
@@ -129,9 +126,7 @@ def _axes(ax: Axes | None, figsize: tuple[float, float] = FIGURE_SIZE_IN) -> Axe
     if ax is None:
         fig = Figure(figsize=figsize, layout="constrained")
         return fig.add_subplot()
-    if not isinstance(ax, Axes):
-        raise ParameterError(f"ax = {describe(ax)}: expected a matplotlib Axes or None")
-    return ax
+    return check.instance_of("ax", ax, Axes, "a matplotlib Axes or None")
 
 
 def _axes_list(axes: Sequence[Axes] | None, n: int, figsize: tuple[float, float],
@@ -142,7 +137,7 @@ def _axes_list(axes: Sequence[Axes] | None, n: int, figsize: tuple[float, float]
         return fig, list(grid.ravel())
     axes = list(np.ravel(np.asarray(axes, dtype=object)))
     if len(axes) != n or not all(isinstance(a, Axes) for a in axes):
-        raise ParameterError(f"axes = {describe(axes)}: expected {n} matplotlib Axes or None")
+        raise check.error("axes", axes, f"{n} matplotlib Axes or None")
     figure = axes[0].get_figure()
     assert isinstance(figure, Figure)
     return figure, axes
@@ -192,8 +187,8 @@ def _log_frequency_range(f: np.ndarray, lowest_hz: float | None = None
     """
     positive = f[f > 0]
     if positive.size == 0:
-        raise ParameterError("frequency_hz: expected positive frequencies for a logarithmic "
-                             "frequency axis [Hz]")
+        raise check.error("frequency_hz", f, "positive frequencies for a logarithmic "
+                          "frequency axis in Hz")
     start = positive[0] if lowest_hz is None else max(positive[0], lowest_hz / 2.0)
     return max(float(positive[0]), 10.0 ** math.floor(math.log10(start))), float(f[-1])
 
@@ -446,8 +441,7 @@ def plot_acceleration_psd(spectra: ResponseSpectra, ax: Axes | None = None, *,
         The axes drawn on.
     """
     _check(spectra, ResponseSpectra, "spectra", "railride.frequency.psd.acceleration_psd")
-    if scale not in ("linear", "log"):
-        raise ParameterError(f"scale = {describe(scale)}: expected 'linear' or 'log'")
+    check.one_of("scale", scale, ("linear", "log"))
     speed = _one_speed(spectra.speed_m_s, "spectra")
     f = spectra.frequency_hz
     ax = _axes(ax)
