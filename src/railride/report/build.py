@@ -38,8 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from tqdm.auto import tqdm
 
-from railride.errors import ParameterError, describe
-from railride.frequency.geometric_filter import check_frequency, check_speed
+from railride import validation as check
 from railride.frequency.response import partial_response
 from railride.model.modal import Mode, modal_analysis
 from railride.model.vehicle import Vehicle
@@ -242,10 +241,18 @@ class Report:
 
 # --------------------------------------------------------------------------- computing
 def _speeds(value: ArrayLike, field: str) -> np.ndarray:
-    speeds = np.atleast_1d(check_speed(value, field)).astype(float).ravel()
+    speeds = np.atleast_1d(check.speeds_m_s(field, value)).astype(float).ravel()
     if speeds.size == 0:
-        raise ParameterError(f"{field}: expected at least one speed [m/s]")
+        raise check.error(field, value, "at least one speed in m/s")
     return speeds
+
+
+def _detail_speed(value: ArrayLike) -> float:
+    """The one speed of the detail figures [m s⁻¹] (a one-element array is accepted)."""
+    speed = check.speeds_m_s("detail_speed_m_s", value)
+    if speed.size != 1:
+        raise check.error("detail_speed_m_s", value, "one speed in m/s")
+    return float(speed.ravel()[0])
 
 
 def long_wave_limits(vehicle: Vehicle, speed_m_s: float) -> dict[str, float]:
@@ -318,14 +325,13 @@ def compute_report(vehicle: Vehicle, *,
         Bad input.
     """
     start = time.perf_counter()
-    if not isinstance(vehicle, Vehicle):
-        raise ParameterError(f"vehicle = {describe(vehicle)}: expected a railride Vehicle")
+    check.instance_of("vehicle", vehicle, Vehicle, "a railride Vehicle")
     speeds = _speeds(speeds_m_s, "speeds_m_s")
     response_speeds = _speeds(response_speeds_m_s, "response_speeds_m_s")
     detail = (float(np.median(response_speeds)) if detail_speed_m_s is None
-              else float(check_speed(detail_speed_m_s, "detail_speed_m_s")))
+              else _detail_speed(detail_speed_m_s))
     f = (plotting.DEFAULT_FREQUENCY_HZ if frequency_hz is None
-         else check_frequency(frequency_hz))
+         else check.frequencies_hz("frequency_hz", frequency_hz))
     spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
 
     with warnings.catch_warnings(record=True) as caught:
@@ -392,8 +398,7 @@ def write_report(vehicle: Vehicle, out_dir: str | Path, *,
     ParameterError
         Bad input, or a folder the rules forbid.
     """
-    if not isinstance(vehicle, Vehicle):
-        raise ParameterError(f"vehicle = {describe(vehicle)}: expected a railride Vehicle")
+    check.instance_of("vehicle", vehicle, Vehicle, "a railride Vehicle")
     report_folder.check_folder(out_dir, _file_names(s.name for s in FIGURES), force=force)
     report = compute_report(vehicle, speeds_m_s=speeds_m_s, track=track,
                             response_speeds_m_s=response_speeds_m_s,
