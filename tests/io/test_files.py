@@ -220,5 +220,7 @@ def test_write_table_text_is_savetxt_text():
     empty = io.StringIO()
     write_table(empty, ["a"], [np.zeros(0)])
     assert empty.getvalue() == "a\n"
-    with pytest.raises(ParameterError, match=r"columns must have equal lengths"):
+    with pytest.raises(ParameterError,
+                       match=r"(?s)columns = .*: expected one or more columns of equal "
+                             r"lengths; their lengths are \[2, 3\]"):
         write_table(io.StringIO(), ["a", "b"], [np.zeros(2), np.zeros(3)])

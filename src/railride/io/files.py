@@ -34,6 +34,7 @@ from typing import IO, Any
 
 import numpy as np
 
+from railride import validation as check
 from railride.errors import ParameterError
 
 __all__ = ["CSV_NUMBER_FORMAT", "safe_output", "write_csv", "write_table"]
@@ -214,9 +215,12 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
 
 
 def _as_data(header: Sequence[str], columns: Sequence[np.ndarray]) -> np.ndarray:
-    n = {len(c) for c in columns}
-    if len(n) != 1 or len(header) != len(columns):
-        raise ParameterError("write_csv: columns must have equal lengths and match the header")
+    lengths = [len(c) for c in columns]
+    if len(set(lengths)) != 1:
+        raise check.error("columns", columns, "one or more columns of equal lengths",
+                          hint=f"their lengths are {lengths}")
+    if len(header) != len(columns):
+        raise check.error("header", list(header), f"one name per column ({len(columns)})")
     return np.column_stack([np.asarray(c, dtype=float) for c in columns])
 
 
