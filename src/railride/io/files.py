@@ -248,9 +248,12 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
 
 def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
              allow_infinite: Collection[str] = ()) -> np.ndarray:
-    n = {len(c) for c in columns}
-    if len(n) != 1 or len(header) != len(columns):
-        raise ParameterError("write_csv: columns must have equal lengths and match the header")
+    lengths = [len(c) for c in columns]
+    if len(set(lengths)) != 1:
+        raise validation.error("columns", columns, "one or more columns of equal lengths",
+                               hint=f"their lengths are {lengths}")
+    if len(header) != len(columns):
+        raise validation.error("header", list(header), f"one name per column ({len(columns)})")
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     bad = ~np.isfinite(data)
     if np.any(bad):
