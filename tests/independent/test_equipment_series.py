@@ -71,6 +71,10 @@ def test_rigid_carbody_with_equipment_is_the_two_dof_absorber(coach):
 
 @pytest.mark.parametrize("name", list(variants()))
 @pytest.mark.parametrize("what", ["stiffness", "mass"])
+# A vanishing mount leaves the equipment mass nearly free: the solve rightly warns that the
+# dynamic stiffness at 0 Hz is ill-conditioned (condition ~1e15); the comparison below is of
+# the carbody, which that mass no longer moves.
+@pytest.mark.filterwarnings("ignore::railride.errors.AccuracyWarning")
 def test_vanishing_mount_or_mass_leaves_the_vehicle_unchanged(name, what):
     base = variants()[name]
     L = base.carbody.length

@@ -58,37 +58,43 @@ def test_narrow_band_en12299_matches_its_limit(coach):
 
 
 def test_speed_near_zero_is_refused(coach):
-    with pytest.raises(ParameterError, match=r"expected a finite value"):
+    # Refused where the speed enters (the plausible range 1-1200 km/h, issue 10), before any
+    # PSD could overflow to NaN; the writers' and the PSD's own finite guards are tested in
+    # tests/io/test_files.py and below.
+    expected = r"speed = 1e-320 m/s: expected a speed in \[0.2778, 333.3\] m/s"
+    with pytest.raises(ParameterError, match=expected):
         railride.ride_comfort(coach, 1e-320, measures=["a_rms"])
     f = np.linspace(0.0, 20.0, 11)
-    with pytest.raises(ParameterError, match=r"^acceleration PSD at centre = nan"):
-        acceleration_psd(partial_response(coach, f).carbody(1e-320),
-                         railride.track_spectrum("ore-b176-high"))
+    with pytest.raises(ParameterError, match=expected):
+        partial_response(coach, f).carbody(1e-320)
 
 
 def test_singular_vehicle_is_refused(tmp_path):
+    # 1e25 N/m beside 1e-12 N/m: refused as the file is read (plausibility, issue 10); a
+    # singular solve reached through the Python API is refused by model/solve.py
+    # (tests/model/test_solve.py).
     path = _vehicle_file(tmp_path, "vertical_stiffness = 0.3e6 ", "vertical_stiffness = 1e25 ")
     path.write_text(path.read_text().replace("vertical_stiffness = 1.0e6 ",
                                              "vertical_stiffness = 1e-12 "))
-    v = railride.load_vehicle(path)
-    with pytest.raises(ParameterError, match=r"equations of motion are singular"):
-        railride.ride_comfort(v, 44.0, measures=["a_rms"])
+    with pytest.raises(ParameterError, match=r"secondary.vertical_stiffness = 1e\+25 N/m: "
+                                             r"expected a value in"):
+        railride.load_vehicle(path)
 
 
 def test_cli_refuses_non_finite_output(tmp_path, capsys):
     out = tmp_path / "frf.csv"
     code, _, err = run(capsys, "frf", "--speed", "1e-320", "-o", out)
-    assert code == 2 and "expected finite numbers" in err
+    assert code == 2 and "expected 1 to 1200 km/h" in err and err.count("\n") == 1
     assert not out.exists()
     code, stdout, err = run(capsys, "psd", "--speed", "1e-320", "-o", "-")
-    assert code == 2 and "expected a finite value" in err and stdout == ""
+    assert code == 2 and "expected 1 to 1200 km/h" in err and stdout == ""
     path = _vehicle_file(tmp_path, "vertical_stiffness = 0.3e6 ", "vertical_stiffness = 1e25 ")
     path.write_text(path.read_text().replace("vertical_stiffness = 1.0e6 ",
                                              "vertical_stiffness = 1e-12 "))
     for args in (["modes", path], ["modes", path, "--json"]):
         code, stdout, err = run(capsys, *args)
         assert code == 2, err
-        assert "expected a finite number" in err
+        assert "secondary.vertical_stiffness = 1e+25 N/m: expected a value in" in err
         assert stdout == ""
 
 
