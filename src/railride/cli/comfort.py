@@ -84,7 +84,7 @@ def psd(vehicle_file: Path | None, speed: float, track: str, fmin: float, fmax: 
     track_wavenumber_warning(spectrum, (fmin, fmax), np.atleast_1d(v))
     spectra = acceleration_psd(partial_response(vehicle, f).carbody(v), spectrum)
     table = spectra.to_table()
-    common.write_csv(output, list(table), list(table.values()), overwrite=force,
+    common.write_csv(output, table, overwrite=force,
                      allow_infinite=INFINITE_AT_0_HZ)
     common.echo_written(output, f"one-sided acceleration PSDs [(m/s^2)^2/Hz] at {speed:g} "
                         f"km/h on track {spectrum.name}")
@@ -123,7 +123,7 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     label = f"{parameter} [{unit}]"
     if label not in table:  # a general-model parameter: its unit from the schema here
         table = {label if k == result.parameter_label else k: c for k, c in table.items()}
-    common.write_csv(output, list(table), list(table.values()), overwrite=force)
+    common.write_csv(output, table, overwrite=force)
     first = result.results[0]
     n_speeds, n_points = first.a_rms_m_s2.shape
     common.echo_written(output, f"{len(numbers)} values of {parameter} x {n_speeds} speeds "

@@ -27,7 +27,7 @@ from __future__ import annotations
 import itertools
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -456,15 +456,18 @@ def template_option(command: F) -> F:
              "output).")(command)
 
 
-def write_csv(output: Path | None, header: Sequence[str], columns: Sequence[np.ndarray], *,
-              overwrite: bool = False, allow_infinite: Sequence[str] = ()) -> None:
+def write_csv(output: Path | None, header: Sequence[str] | Mapping[str, np.ndarray],
+              columns: Sequence[np.ndarray] | None = None, *, overwrite: bool = False,
+              allow_infinite: Sequence[str] = ()) -> None:
     """Write columns as :func:`railride.io.files.write_csv` does, or to standard output (None).
 
-    Standard output gets the same bytes as the file would (12 significant digits); both
-    refuse a NaN or an infinity outside ``allow_infinite`` before writing anything.
+    ``header`` may be a whole table (a result's ``to_table()``). Standard output gets the
+    same bytes as the file would (12 significant digits); both refuse a NaN or an infinity
+    outside ``allow_infinite`` before writing anything.
     """
     from railride.io import files
 
+    header, columns = files.table_columns(header, columns)
     if output is not None:
         files.write_csv(output, header, columns, overwrite=overwrite,
                         allow_infinite=allow_infinite)

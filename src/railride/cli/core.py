@@ -43,7 +43,7 @@ def frf(vehicle_file: Path | None, speed: np.ndarray | None, speeds: np.ndarray 
     vehicle = common.load(vehicle_file)
     response = partial_response(vehicle, f).carbody(v[0] if v.size == 1 else v)
     table = response.to_table(x_m)
-    common.write_csv(output, list(table), list(table.values()), overwrite=force)
+    common.write_csv(output, table, overwrite=force)
     kmh = (",".join(f"{s * 3.6:g}" for s in v) if v.size <= 3
            else f"{v.size} speeds {v.min() * 3.6:g}-{v.max() * 3.6:g}")
     common.echo_written(output, f"{n_points} frequencies {fmin:g}-{fmax:g} Hz at {kmh} km/h; "

@@ -172,7 +172,7 @@ class ResponseSpectra:
             Replace an existing file.
         """
         table = self.to_table()
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite,
+        write_csv(path, table, overwrite=overwrite,
                   allow_infinite=INFINITE_AT_0_HZ)
 
 

@@ -32,7 +32,7 @@ import signal
 import stat
 import tempfile
 import threading
-from collections.abc import Collection, Iterator, Sequence
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from pathlib import Path
 from types import FrameType
 from typing import IO, Any
@@ -42,7 +42,7 @@ import numpy as np
 from railride import validation
 from railride.errors import ParameterError
 
-__all__ = ["CSV_NUMBER_FORMAT", "safe_output", "write_csv", "write_table"]
+__all__ = ["CSV_NUMBER_FORMAT", "safe_output", "table_columns", "write_csv", "write_table"]
 
 CSV_NUMBER_FORMAT = "%.12g"
 """printf format of every number railride writes to a CSV file (12 significant digits)."""
@@ -307,8 +307,23 @@ def _write_rows(handle: IO[str], header: Sequence[str], data: np.ndarray) -> Non
         handle.write((line * block.shape[0]) % tuple(block.ravel().tolist()))
 
 
-def write_csv(path: str | os.PathLike[str], header: Sequence[str],
-              columns: Sequence[np.ndarray], *, overwrite: bool = False,
+def table_columns(header: Sequence[str] | Mapping[str, np.ndarray],
+                  columns: Sequence[np.ndarray] | None) -> tuple[list[str], list[np.ndarray]]:
+    """Header and columns of a table given as names and columns, or as one mapping.
+
+    The mapping form is what every result's ``to_table()`` returns (name -> column).
+    """
+    if isinstance(header, Mapping):
+        if columns is not None:
+            raise validation.error("columns", columns, "no columns beside a table mapping")
+        return list(header), list(header.values())
+    if columns is None:
+        raise validation.error("columns", columns, "one column per header name")
+    return list(header), list(columns)
+
+
+def write_csv(path: str | os.PathLike[str], header: Sequence[str] | Mapping[str, np.ndarray],
+              columns: Sequence[np.ndarray] | None = None, *, overwrite: bool = False,
               allow_infinite: Collection[str] = ()) -> None:
     """Write equal-length columns to a CSV file with a one-line header.
 
@@ -319,10 +334,10 @@ def write_csv(path: str | os.PathLike[str], header: Sequence[str],
     ----------
     path : str or path-like
         Destination (must not exist unless ``overwrite``).
-    header : sequence of str
-        Column names.
-    columns : sequence of array_like
-        One 1-D array per name, of equal lengths.
+    header : sequence of str, or mapping of str to array_like
+        Column names; or the whole table, name -> column (a result's ``to_table()``).
+    columns : sequence of array_like, optional
+        One 1-D array per name, of equal lengths (omitted with a mapping).
     overwrite : bool, optional
         Allow replacing an existing regular file.
     allow_infinite : collection of str, optional
@@ -333,6 +348,7 @@ def write_csv(path: str | os.PathLike[str], header: Sequence[str],
     ParameterError
         As :func:`write_table`, before the file is created.
     """
+    header, columns = table_columns(header, columns)
     data = _as_data(header, columns, allow_infinite)  # checked before the file is created
     with safe_output(path, overwrite=overwrite) as handle:
         _write_rows(handle, header, data)

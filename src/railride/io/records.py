@@ -364,7 +364,7 @@ class FileEvaluation:
             Replace an existing file.
         """
         table = self.to_table()
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
+        write_csv(path, table, overwrite=overwrite)
 
 
 def _check_columns(columns: Mapping[str, str] | None) -> dict[str, str]:

@@ -265,7 +265,7 @@ class RideComfort:
             As in :meth:`to_table`.
         """
         table = self.to_table(legacy_names=legacy_names)
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
+        write_csv(path, table, overwrite=overwrite)
 
 
 def _check_band(band_hz: Sequence[float]) -> tuple[float, float]:

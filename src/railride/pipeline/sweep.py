@@ -116,7 +116,7 @@ class ParameterSweep:
             As in :meth:`to_table`.
         """
         table = self.to_table(legacy_names=legacy_names)
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
+        write_csv(path, table, overwrite=overwrite)
 
 
 def parameter_sweep(vehicle: Vehicle, parameter: str, values: Sequence[float],

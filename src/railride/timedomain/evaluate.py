@@ -278,7 +278,7 @@ class EvaluationResult:
             Replace an existing file.
         """
         table = self.to_table()
-        write_csv(path, list(table), list(table.values()), overwrite=overwrite)
+        write_csv(path, table, overwrite=overwrite)
 
 
 def _check_signal(signal: ArrayLike, field: str) -> np.ndarray:
