@@ -248,3 +248,14 @@ def test_a_column_not_computed_is_written_as_nan():
     got = io.StringIO()
     write_table(got, ["a", "b"], [np.arange(2.0), np.full(2, np.nan)])
     assert got.getvalue() == "a,b\n0,nan\n1,nan\n"
+
+
+def test_a_table_mapping_writes_the_same_bytes_as_names_and_columns(tmp_path):
+    table = {"time_s": np.array([0.0, 0.5]), "centre_acc_m_s2": np.array([1e-3, -2.5e-2])}
+    write_csv(tmp_path / "a.csv", table)
+    write_csv(tmp_path / "b.csv", list(table), list(table.values()))
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+    with pytest.raises(ParameterError, match=r"columns = .*: expected no columns beside"):
+        files.table_columns(table, [np.zeros(2)])
+    with pytest.raises(ParameterError, match="columns = None: expected one column per"):
+        files.table_columns(["a"], None)
