@@ -41,10 +41,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 from tqdm.auto import tqdm
 
+from railride import validation
 from railride.comfort import measures as comfort
 from railride.comfort import registry
 from railride.comfort.weighting import weighting_magnitude_squared
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency import quadrature as integration
 from railride.frequency.geometric_filter import check_speed
 from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
@@ -190,8 +191,8 @@ class RideComfort:
         """
         m = registry.measure(name, "ride")
         if m.name not in self.values:
-            raise ParameterError(f"measure = {name!r}: not computed by ride_comfort; expected "
-                                 "one of " + ", ".join(self.values))
+            raise validation.error("measure", name, "one of " + ", ".join(self.values),
+                                   hint="not computed by ride_comfort")
         return self.values[m.name]
 
     def as_dict(self) -> dict[str, Any]:
@@ -272,17 +273,15 @@ def _check_band(band_hz: Sequence[float]) -> tuple[float, float]:
     try:
         lo, hi = (float(b) for b in band_hz)
     except (TypeError, ValueError):
-        raise ParameterError(f"band_hz = {describe(band_hz)}: expected (fmin, fmax) in Hz"
-                             ) from None
+        raise validation.error("band_hz", band_hz, "(fmin, fmax) in Hz") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
-        raise ParameterError(f"band_hz = {describe(band_hz)}: expected 0 <= fmin < fmax "
-                             "(finite, Hz)")
+        raise validation.error("band_hz", band_hz, "0 <= fmin < fmax (finite, Hz)")
     return lo, hi
 
 
 def _check_rtol(rtol: float) -> float:
     if not (isinstance(rtol, (int, float)) and math.isfinite(rtol) and 0 < rtol < 1):
-        raise ParameterError(f"rtol = {describe(rtol)}: expected a relative accuracy in (0, 1)")
+        raise validation.error("rtol", rtol, "a relative accuracy in (0, 1)")
     return float(rtol)
 
 
@@ -397,8 +396,8 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
     speeds = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
     unknown = [m for m in measures if m not in MEASURES]
     if unknown or not measures:
-        raise ParameterError(f"measures = {describe(list(measures))}: expected a non-empty "
-                             f"subset of {list(MEASURES)}")
+        raise validation.error("measures", list(measures),
+                               f"a non-empty subset of {list(MEASURES)}")
     wanted = registry.ride_measures(list(measures))
     # the PSD forms' inputs: one integrated mean square per weighting (None = unweighted)
     weights = sorted({m.weighting for m in wanted if m.kind != "derived"}, key=str)
