@@ -72,7 +72,8 @@ def test_gaussian_quantile_matches_closed_form_and_printed_value():
 
 
 def test_gaussian_quantile_rejects_negative_rms():
-    with pytest.raises(ParameterError, match="a_w_rms must be finite and >= 0"):
+    expected = r"a_w_rms = -1\.0 m/s\^2: expected finite values >= 0 m/s\^2"
+    with pytest.raises(ParameterError, match=expected):
         comfort.nmv_gaussian_quantile(-1.0)
 
 
@@ -119,7 +120,7 @@ def test_bad_grid_or_psd_raise(freq, psd, match):
 
 
 def test_bad_weighting_type_raises():
-    with pytest.raises(ParameterError, match="weighting must be a weighting name"):
+    with pytest.raises(ParameterError, match=r"weighting = 3\.0: expected a weighting name"):
         comfort.weighted_rms(GRID, np.ones_like(GRID), 3.0)
 
 
@@ -220,7 +221,7 @@ def test_mean_comfort_standard_wiring():
 
 def test_mean_comfort_standard_errors():
     f = GRID
-    expected = r"method must be one of \('karhunen_loeve', 'gamma'\)"
+    expected = r"method = 'imhof': expected one of 'karhunen_loeve', 'gamma'"
     with pytest.raises(ParameterError, match=expected):
         comfort.mean_comfort_standard(f, np.ones_like(f), method="imhof")
     with pytest.raises(ParameterError, match="psd_x and psd_y must be given together"):
@@ -240,7 +241,7 @@ def test_comfort_scale_boundaries(n, verdict):
 def test_comfort_verdict_vectorised_and_errors():
     out = comfort.comfort_verdict([0.5, 2.5, 6.0])
     assert list(out) == ["very comfortable", "medium", "very uncomfortable"]
-    with pytest.raises(ParameterError, match="comfort index must be finite and >= 0"):
+    with pytest.raises(ParameterError, match=r"n = -0\.1: expected finite comfort indices >= 0"):
         comfort.comfort_verdict(-0.1)
 
 
@@ -274,7 +275,8 @@ def test_sperling_index_of_sinusoid():
 
 
 def test_sperling_direction_error():
-    with pytest.raises(ParameterError, match=r"direction must be one of \('vertical', 'lateral'\)"):
+    expected = "direction = 'longitudinal': expected one of 'vertical', 'lateral'"
+    with pytest.raises(ParameterError, match=expected):
         comfort.sperling_index(GRID, np.ones_like(GRID), "longitudinal")
 
 

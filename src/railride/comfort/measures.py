@@ -54,6 +54,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy import stats
 
+from railride import validation
 from railride.comfort import constants as cc
 from railride.comfort import weighting as _weighting
 from railride.comfort import window_quantile as wq
@@ -63,7 +64,6 @@ from railride.comfort.spectral import (
     check_window_s,
     trapezoid_weights,
 )
-from railride.errors import ParameterError, describe
 
 __all__ = [
     "P95_METHODS",
@@ -108,12 +108,11 @@ def _weighting_power(weighting: WeightingSpec, frequency_hz: np.ndarray) -> np.n
     if callable(weighting):
         w = np.asarray(weighting(frequency_hz))
         if w.shape != frequency_hz.shape or not np.all(np.isfinite(w)):
-            raise ParameterError(
-                f"weighting callable must return finite values of shape {frequency_hz.shape}; "
-                f"got {describe(w)}")
+            raise validation.error("weighting(frequency_hz)", w,
+                                   f"finite values of shape {frequency_hz.shape}",
+                                   hint="the weighting callable returns |W(f)| [-]")
         return np.abs(w) ** 2
-    raise ParameterError(
-        f"weighting must be a weighting name, a callable or None; got {describe(weighting)}")
+    raise validation.error("weighting", weighting, "a weighting name, a callable or None")
 
 
 
@@ -172,9 +171,7 @@ def nmv_gaussian_quantile(a_w_rms: ArrayLike) -> np.ndarray:
     ----------
     .. [1] M. Dumitriu, J. Eng. Sci. Technol. Review 8(4) (2015) 24-31, eq 72.
     """
-    a = np.asarray(a_w_rms, dtype=float)
-    if not np.all(np.isfinite(a)) or np.any(a < 0.0):
-        raise ParameterError(f"a_w_rms must be finite and >= 0 [m/s^2]; got {describe(a_w_rms)}")
+    a = validation.number_array("a_w_rms", a_w_rms, "m/s^2", minimum=0.0)
     return cc.EN12299_NMV_FACTOR * stats.norm.ppf(cc.GAUSSIAN_QUANTILE_PROBABILITY) * a
 
 
@@ -384,12 +381,11 @@ def mean_comfort_standard(frequency_hz: ArrayLike, psd_z: ArrayLike, *,
     .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, clause 5.2.
     .. [2] M. Dumitriu, J. Eng. Sci. Technol. Review 8(4) (2015) 24-31, eqs 69-71.
     """
-    if method not in P95_METHODS:
-        raise ParameterError(f"method must be one of {P95_METHODS}; got {describe(method)}")
+    validation.one_of("method", method, P95_METHODS)
     if (psd_x is None) != (psd_y is None):
-        raise ParameterError("psd_x and psd_y must be given together (both or neither); got "
-                             f"psd_x={'set' if psd_x is not None else None}, "
-                             f"psd_y={'set' if psd_y is not None else None}")
+        absent, given = ("psd_y", "psd_x") if psd_y is None else ("psd_x", "psd_y")
+        raise validation.error(absent, None, f"an array [(m/s^2)^2/Hz], as {given} is given",
+                               hint="psd_x and psd_y must be given together (both or neither)")
     p95 = window_rms_p95 if method == "karhunen_loeve" else window_rms_p95_gamma
     az = p95(frequency_hz, psd_z, "wb", window_s=window_s)
     ax = ay = n_mv = None
@@ -397,8 +393,8 @@ def mean_comfort_standard(frequency_hz: ArrayLike, psd_z: ArrayLike, *,
         ax = p95(frequency_hz, psd_x, "wd", window_s=window_s)
         ay = p95(frequency_hz, psd_y, "wd", window_s=window_s)
         if ax.shape != az.shape or ay.shape != az.shape:
-            raise ParameterError(f"psd_x, psd_y and psd_z must have the same shape; got "
-                                 f"{np.shape(psd_x)}, {np.shape(psd_y)}, {np.shape(psd_z)}")
+            raise validation.error("shapes of psd_x, psd_y", (np.shape(psd_x), np.shape(psd_y)),
+                                   f"the shape of psd_z, {np.shape(psd_z)}")
         n_mv = n_mv_from_p95(ax, ay, az)
     return MeanComfort(n_mvz=n_mvz_from_a_zp95(az), n_mv=n_mv, a_zp95_m_s2=az,
                        a_xp95_m_s2=ax, a_yp95_m_s2=ay, method=method)
@@ -426,9 +422,7 @@ def comfort_verdict(n: ArrayLike) -> str | np.ndarray:
     .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers, comfort scale
        of the mean comfort standard method.
     """
-    x = np.asarray(n, dtype=float)
-    if not np.all(np.isfinite(x)) or np.any(x < 0.0):
-        raise ParameterError(f"comfort index must be finite and >= 0; got {describe(n)}")
+    x = validation.number_array("n", n, minimum=0.0, what="comfort indices")
     idx = np.searchsorted(np.asarray(cc.COMFORT_SCALE_UPPER_BOUNDS), x, side="right")
     labels = np.asarray(cc.COMFORT_SCALE_LABELS)[idx]
     return str(labels) if labels.ndim == 0 else labels
@@ -462,10 +456,8 @@ def sperling_from_weighted_mean_square(b_weighted_ms_m2_s4: ArrayLike) -> np.nda
     .. [1] E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314-320.
     .. [2] J. Forstberg, Ride comfort and motion sickness in tilting trains, KTH, 2000.
     """
-    ms = np.asarray(b_weighted_ms_m2_s4, dtype=float)
-    if not np.all(np.isfinite(ms)) or np.any(ms < 0.0):
-        raise ParameterError(f"mean square must be finite and >= 0 [(m/s^2)^2]; got "
-                             f"{describe(b_weighted_ms_m2_s4)}")
+    ms = validation.number_array("b_weighted_ms_m2_s4", b_weighted_ms_m2_s4, "m^2/s^4",
+                                 minimum=0.0, what="mean squares")
     amp_sq_cm = 2.0 * ms * cc.SPERLING_CM_PER_M**2
     return amp_sq_cm ** (1.5 * cc.SPERLING_EXPONENT)
 
@@ -497,9 +489,7 @@ def sperling_index(frequency_hz: ArrayLike, psd: ArrayLike,
     .. [1] E. Sperling and C. Betzhold, Glasers Annalen 80 (1956) 314-320.
     .. [2] J. Forstberg, Ride comfort and motion sickness in tilting trains, KTH, 2000.
     """
-    if direction not in SPERLING_DIRECTIONS:
-        raise ParameterError(
-            f"direction must be one of {SPERLING_DIRECTIONS}; got {describe(direction)}")
+    validation.one_of("direction", direction, SPERLING_DIRECTIONS)
     rms = weighted_rms(frequency_hz, psd, f"sperling_{direction}")
     return sperling_from_weighted_mean_square(rms**2)
 
