@@ -216,7 +216,7 @@ def test_apply_axis():
 
 
 def test_bad_name_lists_valid_ones():
-    with pytest.raises(ParameterError, match=r"name: unknown weighting 'wz'.*'wb', 'wb_iso2631'"):
+    with pytest.raises(ParameterError, match=r"name = 'wz': expected one of .*'wb', 'wb_iso2631'"):
         weighting_response("wz", [1.0])
     with pytest.raises(ParameterError, match="expected one of 'wa'"):
         digital_weighting("WB", 500.0)
@@ -238,9 +238,11 @@ def test_low_fs_warns():
 
 
 def test_nonfinite_frequency():
-    with pytest.raises(ParameterError, match="frequency_hz: got non-finite"):
+    expected = r"frequency_hz = nan Hz at index 1: expected finite values >= 0 Hz"
+    with pytest.raises(ParameterError, match=expected):
         weighting_response("wb", [1.0, np.nan])
-    with pytest.raises(ParameterError, match="frequency_hz: got negative"):
+    expected = r"frequency_hz = -1\.0 Hz at index 0: expected finite values >= 0 Hz"
+    with pytest.raises(ParameterError, match=expected):
         weighting_magnitude_squared("wd", [-1.0])
     with pytest.raises(ParameterError, match="exceeds the Nyquist"):
         digital_weighting("wb", 500.0).response([300.0])

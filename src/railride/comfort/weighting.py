@@ -56,8 +56,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy import signal as sps
 
+from railride import validation
 from railride.comfort import weighting_constants as c
-from railride.errors import ParameterError, describe
 
 __all__ = [
     "WEIGHTING_NAMES",
@@ -194,33 +194,13 @@ def analog_sections(name: str) -> tuple[_Section, ...]:
 # --------------------------------------------------------------------------------------
 def check_weighting_name(name: object) -> WeightingName:
     """Return ``name`` if it is one of :data:`WEIGHTING_NAMES`, else raise ParameterError."""
-    if not isinstance(name, str) or name not in WEIGHTING_NAMES:
-        raise ParameterError(
-            f"name: unknown weighting {describe(name)}; expected one of "
-            + ", ".join(repr(n) for n in WEIGHTING_NAMES)
-        )
+    validation.one_of("name", name, WEIGHTING_NAMES)
     return cast(WeightingName, name)
 
 
 def check_frequency_hz(frequency_hz: ArrayLike, field: str = "frequency_hz") -> np.ndarray:
     """Return ``frequency_hz`` as a float array if finite and >= 0 [Hz], else raise."""
-    try:
-        f = np.asarray(frequency_hz, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(
-            f"{field}: got {describe(frequency_hz)}; expected real frequencies [Hz]"
-        ) from exc
-    if not np.all(np.isfinite(f)):
-        raise ParameterError(
-            f"{field}: got non-finite value(s) {describe(f[~np.isfinite(f)])}; "
-            "expected finite frequencies >= 0 [Hz]"
-        )
-    if np.any(f < 0.0):
-        raise ParameterError(
-            f"{field}: got negative value(s) {describe(f[f < 0.0])}; "
-            "expected frequencies >= 0 [Hz]"
-        )
-    return f
+    return validation.number_array(field, frequency_hz, "Hz", minimum=0.0)
 
 
 def evaluation_band_hz(name: str) -> tuple[float, float]:
