@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride import validation
+from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency.geometric_filter import check_speed
 from railride.frequency.response import CarbodyResponse
 from railride.io.files import write_csv
@@ -151,8 +152,8 @@ class ResponseSpectra:
             If the spectra hold more than one speed.
         """
         if np.size(self.speed_m_s) != 1:
-            raise ParameterError(f"speed_m_s = {describe(self.speed_m_s)}: to_table needs "
-                                 "the spectra of one speed; expected a single speed [m s⁻¹]")
+            raise validation.error("speed_m_s", self.speed_m_s, "a single speed in m/s",
+                                   hint="to_table needs the spectra of one speed")
         nf = self.frequency_hz.size
         table = {"frequency_hz": self.frequency_hz,
                  "track_psd_m2_per_hz": np.reshape(self.track_psd_m2_hz, nf)}
