@@ -161,13 +161,15 @@ def test_low_sampling_rate_rejected():
 
 
 def test_bad_sampling_rate_rejected():
-    with pytest.raises(ParameterError, match="fs_hz must be a finite rate > 0"):
+    expected = r"fs_hz = -1\.0 Hz: expected a positive, finite sampling rate"
+    with pytest.raises(ParameterError, match=expected):
         evaluate.evaluate_acceleration(np.zeros(500), -1.0)
 
 
 def test_mismatched_lengths_rejected():
     z = np.zeros(6000)
-    with pytest.raises(ParameterError, match="ax, ay and az must have the same length"):
+    expected = r"lengths of ax, ay = \(6000, 5999\): expected the length of az"
+    with pytest.raises(ParameterError, match=expected):
         evaluate.evaluate_acceleration(z, FS, ax=np.zeros(6000), ay=np.zeros(5999))
 
 
@@ -177,5 +179,5 @@ def test_single_horizontal_axis_rejected():
 
 
 def test_two_dimensional_input_rejected():
-    with pytest.raises(ParameterError, match=r"az must be a 1-D array of samples"):
+    with pytest.raises(ParameterError, match=r"(?s)az = .*: expected a 1-D array of samples"):
         evaluate.evaluate_acceleration(np.zeros((2, 6000)), FS)

@@ -70,7 +70,7 @@ from railride.comfort import digital_weighting as digital
 from railride.comfort import registry, weighting
 from railride.comfort.measures import sperling_from_weighted_mean_square
 from railride.comfort.weighting import weighting_magnitude_squared
-from railride.errors import ParameterError, describe
+from railride.errors import ParameterError
 from railride.io.files import write_csv
 
 __all__ = ["DEFAULT_WEIGHTING_RATE_HZ", "MAX_ABS_ACCELERATION_M_S2", "EvaluationResult",
@@ -285,26 +285,22 @@ def _check_signal(signal: ArrayLike, field: str) -> np.ndarray:
     try:
         x = np.asarray(signal, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{field} must be a numeric 1-D array [m/s^2]; got "
-                             f"{describe(signal)}") from exc
+        raise validation.error(field, signal, "a numeric 1-D array of samples in m/s^2"
+                               ) from exc
     if x.ndim != 1:
-        raise ParameterError(f"{field} must be a 1-D array of samples [m/s^2]; got shape {x.shape}")
+        raise validation.error(field, signal, "a 1-D array of samples in m/s^2",
+                               hint=f"got shape {x.shape}")
     bad = ~np.isfinite(x)
     if np.any(bad):
-        raise ParameterError(f"{field} contains {int(bad.sum())} NaN or inf samples (first at "
-                             f"index {int(np.argmax(bad))}); expected finite samples [m/s^2]")
+        i = int(np.argmax(bad))
+        raise validation.error(field, x[i].item(), "finite samples in m/s^2", unit="m/s^2",
+                               index=(i,),
+                               hint=f"{field} contains {int(bad.sum())} NaN or inf samples")
     return x
 
 
 def _check_fs(fs_hz: float, field: str = "fs_hz") -> float:
-    try:
-        fs = float(fs_hz)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{field} must be a sampling rate [Hz]; got {describe(fs_hz)}"
-                             ) from exc
-    if not np.isfinite(fs) or fs <= 0.0:
-        raise ParameterError(f"{field} must be a finite rate > 0 [Hz]; got {describe(fs_hz)}")
-    return fs
+    return validation.positive_finite(field, fs_hz, "Hz", what="sampling rate")
 
 
 DEFAULT_WEIGHTING_RATE_HZ = 1000.0
@@ -368,9 +364,9 @@ def weight_signal(signal: np.ndarray, fs_hz: float, name: str,
     """
     fs_min = digital.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
     if fs_hz < fs_min:
-        raise ParameterError(
-            f"fs_hz: got {fs_hz!r} Hz, too low for weighting {name!r}; expected fs_hz >= "
-            f"{fs_min:g} Hz (the weighting band reaches {0.4 * fs_min:g} Hz = 0.4 fs)")
+        raise validation.error(
+            "fs_hz", fs_hz, f"fs_hz >= {fs_min:g} Hz for weighting {name!r}", unit="Hz",
+            hint=f"the weighting band reaches {0.4 * fs_min:g} Hz = 0.4 fs")
     m = oversampling_factor(fs_hz, weighting_rate_hz)
     signal = np.asarray(signal, dtype=float)
     signal = signal - signal[0]
@@ -416,8 +412,12 @@ def effective_weighting_response(name: str, fs_hz: float, frequency_hz: ArrayLik
     """
     f = np.asarray(frequency_hz, dtype=float)
     if f.size and (not np.all(np.isfinite(f)) or f.min() < 0 or f.max() > 0.5 * fs_hz):
-        raise ParameterError(f"frequency_hz must lie in [0, fs/2 = {0.5 * fs_hz:g}] Hz; got "
-                             f"{describe(f)}")
+        with np.errstate(invalid="ignore"):
+            bad = ~np.isfinite(f) | (f < 0) | (f > 0.5 * fs_hz)
+        index = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise validation.error("frequency_hz", f[index].item(),
+                               f"values in [0, fs/2 = {0.5 * fs_hz:g}] Hz", unit="Hz",
+                               index=index if f.ndim else None)
     m = oversampling_factor(fs_hz, weighting_rate_hz)
     h = digital.digital_weighting(name, fs_hz * m).response(f)  # type: ignore[arg-type]
     if m > 1:
@@ -857,21 +857,21 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
     rate = _check_fs(weighting_rate_hz, "weighting_rate_hz")
     z = _check_signal(az, "az")
     if (ax is None) != (ay is None):
-        raise ParameterError("ax and ay must be given together (both or neither); got "
-                             f"ax={'array' if ax is not None else None}, "
-                             f"ay={'array' if ay is not None else None}")
+        absent, given = ("ay", "ax") if ay is None else ("ax", "ay")
+        raise validation.error(absent, None, f"an array of samples in m/s^2, as {given} is "
+                               "given", hint="ax and ay must be given together (both or neither)")
     n_window = int(round(cc.EN12299_WINDOW_S * fs))
     if z.size < n_window:
-        raise ParameterError(
-            f"az has {z.size} samples ({z.size / fs:g} s at fs_hz={fs:g}); expected at least "
-            f"one {cc.EN12299_WINDOW_S:g} s window = {n_window} samples")
+        raise validation.error(
+            "len(az)", z.size, f"at least one {cc.EN12299_WINDOW_S:g} s window = {n_window} "
+            "samples", hint=f"{z.size} samples last {z.size / fs:g} s at fs_hz={fs:g}")
     x = y = None
     if ax is not None and ay is not None:
         x = _check_signal(ax, "ax")
         y = _check_signal(ay, "ay")
         if x.size != z.size or y.size != z.size:
-            raise ParameterError(f"ax, ay and az must have the same length; got {x.size}, "
-                                 f"{y.size} and {z.size} samples")
+            raise validation.error("lengths of ax, ay", (x.size, y.size),
+                                   f"the length of az, {z.size} samples")
     signals = {"z": z} if x is None or y is None else {"z": z, "x": x, "y": y}
     record = RecordAccumulator(fs, tuple(signals), rate)
     if chunk_samples is None:
@@ -879,8 +879,7 @@ def evaluate_acceleration(az: ArrayLike, fs_hz: float, *, ax: ArrayLike | None =
     else:
         step = int(chunk_samples)
         if step < 1:
-            raise ParameterError(f"chunk_samples = {describe(chunk_samples)}: expected an "
-                                 "integer >= 1")
+            raise validation.error("chunk_samples", chunk_samples, "an integer >= 1")
         for i in range(0, z.size, step):
             record.feed({a: v[i: i + step] for a, v in signals.items()})
     return record.finish()
