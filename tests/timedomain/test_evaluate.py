@@ -156,7 +156,8 @@ def test_short_record_rejected():
 
 
 def test_low_sampling_rate_rejected():
-    with pytest.raises(ParameterError, match=r"fs_hz: got 50\.0 Hz, too low for weighting 'wb'"):
+    expected = r"fs_hz = 50\.0 Hz: expected fs_hz >= 100 Hz for weighting 'wb'"
+    with pytest.raises(ParameterError, match=expected):
         evaluate.evaluate_acceleration(np.zeros(500), 50.0)
 
 

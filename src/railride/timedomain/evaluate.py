@@ -693,10 +693,9 @@ class RecordAccumulator:
             for name in names:
                 fs_min = digital.minimum_sample_rate_hz(name)  # type: ignore[arg-type]
                 if self.fs_hz < fs_min:
-                    raise ParameterError(
-                        f"fs_hz: got {self.fs_hz!r} Hz, too low for weighting {name!r}; "
-                        f"expected fs_hz >= {fs_min:g} Hz (the weighting band reaches "
-                        f"{0.4 * fs_min:g} Hz = 0.4 fs)")
+                    raise validation.error(
+                        "fs_hz", self.fs_hz, f"fs_hz >= {fs_min:g} Hz for weighting {name!r}",
+                        unit="Hz", hint=f"the weighting band reaches {0.4 * fs_min:g} Hz = 0.4 fs")
                 sos = digital.digital_weighting(name, self.fs_hz * self.m).sos  # type: ignore
                 self.channels[(axis, name)] = _WeightedChannel(sos, self.m * self.n_block)
         self.upsamplers = {a: _Upsampler(self.m) for a in axes} if self.m > 1 else {}
@@ -717,8 +716,8 @@ class RecordAccumulator:
         """
         sizes = {np.asarray(chunk[a]).size for a in self.axes}
         if len(sizes) != 1:
-            raise ParameterError(f"chunk = sizes {sorted(sizes)}: expected the same number "
-                                 "of samples for every axis")
+            raise validation.error("sizes of chunk", sorted(sizes),
+                                   "the same number of samples for every axis")
         size = sizes.pop()
         if size == 0:
             return
@@ -766,10 +765,10 @@ class RecordAccumulator:
             The comfort measures.
         """
         if self.n < self.n_block:
-            raise ParameterError(
-                f"az has {self.n} samples ({self.n / self.fs_hz:g} s at fs_hz="
-                f"{self.fs_hz:g}); expected at least one {cc.EN12299_WINDOW_S:g} s window = "
-                f"{self.n_block} samples")
+            raise validation.error(
+                "len(az)", self.n, f"at least one {cc.EN12299_WINDOW_S:g} s window = "
+                f"{self.n_block} samples",
+                hint=f"{self.n} samples last {self.n / self.fs_hz:g} s at fs_hz={self.fs_hz:g}")
         for axis, up in self.upsamplers.items():
             u = up.finish()
             for (a, _), channel in self.channels.items():
