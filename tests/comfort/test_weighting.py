@@ -224,11 +224,12 @@ def test_bad_name_lists_valid_ones():
 
 def test_fs_too_low():
     assert minimum_sample_rate_hz("wb") == 100.0
-    with pytest.raises(ParameterError, match=r"fs_hz: got 50.0 Hz.*fs_hz >= 100 Hz"):
+    with pytest.raises(ParameterError, match=r"fs_hz = 50\.0 Hz: expected fs_hz >= 100 Hz"):
         digital_weighting("wb", 50.0)
     with pytest.raises(ParameterError, match=r"fs_hz >= 75 Hz"):
         digital_weighting("sperling_vertical", 60.0)
-    with pytest.raises(ParameterError, match="expected a finite rate > 0"):
+    expected = r"fs_hz = nan Hz: expected a positive, finite sampling rate"
+    with pytest.raises(ParameterError, match=expected):
         digital_weighting("wb", float("nan"))
 
 
@@ -246,7 +247,7 @@ def test_nonfinite_frequency():
         weighting_magnitude_squared("wd", [-1.0])
     with pytest.raises(ParameterError, match="exceeds the Nyquist"):
         digital_weighting("wb", 500.0).response([300.0])
-    with pytest.raises(ParameterError, match="signal: contains NaN"):
+    with pytest.raises(ParameterError, match=r"signal = inf at index 1: expected finite samples"):
         digital_weighting("wb", 500.0).apply([0.0, np.inf])
     with pytest.raises(ParameterError, match="band_hz"):
         digital_weighting_error("wb", 500.0, band_hz=(10.0, 1.0))

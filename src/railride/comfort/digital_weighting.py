@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike
 from scipy import signal as sps
 from scipy.optimize import minimize_scalar
 
+from railride import validation
 from railride.comfort import weighting_constants as c
 from railride.comfort.weighting import (
     WEIGHTING_NAMES,
@@ -42,7 +43,7 @@ from railride.comfort.weighting import (
     sections_response,
     weighting_response,
 )
-from railride.errors import AccuracyWarning, ParameterError, describe
+from railride.errors import AccuracyWarning
 
 __all__ = [
     "DigitalWeighting",
@@ -57,13 +58,7 @@ _SPERLING_NAMES = tuple(n for n in WEIGHTING_NAMES if n.startswith("sperling_"))
 
 
 def _check_fs(fs_hz: object) -> float:
-    try:
-        fs = float(fs_hz)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"fs_hz: got {describe(fs_hz)}; expected a sample rate [Hz]") from exc
-    if not math.isfinite(fs) or fs <= 0.0:
-        raise ParameterError(f"fs_hz: got {describe(fs_hz)}; expected a finite rate > 0 [Hz]")
-    return fs
+    return validation.positive_finite("fs_hz", fs_hz, "Hz", what="sampling rate")
 
 
 
@@ -134,11 +129,12 @@ class DigitalWeighting:
         """
         x = np.asarray(signal, dtype=float)
         if x.ndim == 0 or x.shape[axis] == 0:
-            raise ParameterError(
-                f"signal: got shape {x.shape}; expected at least one sample along axis {axis}"
-            )
+            raise validation.error("signal", signal, f"at least one sample along axis {axis}",
+                                   hint=f"got shape {x.shape}")
         if not np.all(np.isfinite(x)):
-            raise ParameterError("signal: contains NaN or inf samples; expected finite samples")
+            index = tuple(int(i) for i in np.argwhere(~np.isfinite(x))[0])
+            raise validation.error("signal", x[index].item(), "finite samples", index=index,
+                                   hint="signal contains NaN or inf samples")
         return sps.sosfilt(self.sos, x, axis=axis)
 
     def response(self, frequency_hz: ArrayLike) -> np.ndarray:
@@ -156,10 +152,9 @@ class DigitalWeighting:
         """
         f = check_frequency_hz(frequency_hz)
         if np.any(f > 0.5 * self.fs_hz):
-            raise ParameterError(
-                f"frequency_hz: max {describe(float(f.max()))} exceeds the Nyquist frequency "
-                f"{0.5 * self.fs_hz} Hz; expected 0 <= f <= fs/2 [Hz]"
-            )
+            raise validation.error(
+                "frequency_hz", float(f.max()), f"0 <= f <= fs/2 = {0.5 * self.fs_hz:g} Hz",
+                unit="Hz", hint="its largest value exceeds the Nyquist frequency")
         _, h = sps.freqz_sos(self.sos, worN=f.ravel(), fs=self.fs_hz)
         return np.asarray(h).reshape(f.shape)
 
@@ -263,10 +258,9 @@ def digital_weighting(name: WeightingName, fs_hz: float) -> DigitalWeighting:
     fs = _check_fs(fs_hz)
     fs_min = minimum_sample_rate_hz(name)
     if fs < fs_min:
-        raise ParameterError(
-            f"fs_hz: got {describe(fs_hz)} Hz, too low for weighting {name!r}; expected "
-            f"fs_hz >= {fs_min:g} Hz (the digital filter is accurate up to 0.4 fs)"
-        )
+        raise validation.error(
+            "fs_hz", fs_hz, f"fs_hz >= {fs_min:g} Hz for weighting {name!r}", unit="Hz",
+            hint="the digital filter is accurate up to 0.4 fs")
     _, f_top = evaluation_band_hz(name)
     if c.DIGITAL_BAND_FRACTION_OF_FS * fs < f_top:
         warnings.warn(
@@ -346,14 +340,10 @@ def digital_weighting_error(
         try:
             band = (float(band_hz[0]), float(band_hz[1]))
         except (TypeError, ValueError, IndexError) as exc:
-            raise ParameterError(
-                f"band_hz: got {describe(band_hz)}; expected (f_lo, f_hi) [Hz]"
-            ) from exc
+            raise validation.error("band_hz", band_hz, "(f_lo, f_hi) in Hz") from exc
         if not (0.0 < band[0] < band[1] <= 0.5 * fs):
-            raise ParameterError(
-                f"band_hz: got {describe(band_hz)}; expected 0 < f_lo < f_hi <= fs/2 = "
-                f"{0.5 * fs:g} Hz"
-            )
+            raise validation.error("band_hz", band_hz,
+                                   f"0 < f_lo < f_hi <= fs/2 = {0.5 * fs:g} Hz")
     f = np.geomspace(band[0], band[1], 2000)
     ratio = digital.response(f) / weighting_response(name, f)
     mag_db = np.abs(20.0 * np.log10(np.abs(ratio)))
