@@ -107,10 +107,12 @@ def test_weighted_rms_named_weighting_is_weighting_module():
 @pytest.mark.parametrize(
     ("freq", "psd", "match"),
     [
-        (np.array([0.0, 2.0, 1.0]), np.ones(3), "strictly ascending"),
-        (np.array([0.0, 1.0, 2.0]), np.ones(4), r"psd must have shape \(\.\.\., 3\)"),
-        (np.array([0.0, 1.0, 2.0]), np.array([1.0, -1.0, 1.0]), "psd must be finite and >= 0"),
-        (np.array([0.0, 1.0, 2.0]), np.array([1.0, np.nan, 1.0]), "psd must be finite"),
+        (np.array([0.0, 2.0, 1.0]), np.ones(3), "expected strictly increasing frequencies"),
+        (np.array([0.0, 1.0, 2.0]), np.ones(4), r"shape of psd = \(4,\): expected \(\.\.\., 3\)"),
+        (np.array([0.0, 1.0, 2.0]), np.array([1.0, -1.0, 1.0]),
+         r"psd = -1\.0 .* at index 1: expected finite values >= 0"),
+        (np.array([0.0, 1.0, 2.0]), np.array([1.0, np.nan, 1.0]),
+         "psd = nan .* at index 1: expected finite values"),
         (np.array([1.0]), np.ones(1), "at least 2 frequencies"),
     ],
 )
@@ -197,9 +199,11 @@ def test_zero_psd_gives_zero():
 
 
 def test_bad_window_and_probability_raise():
-    with pytest.raises(ParameterError, match="window_s must be a finite duration > 0"):
+    expected = r"window_s = 0\.0 s: expected a positive, finite duration"
+    with pytest.raises(ParameterError, match=expected):
         comfort.window_rms_p95(GRID, np.ones_like(GRID), None, window_s=0.0)
-    with pytest.raises(ParameterError, match=r"probability must lie in \(0, 1\)"):
+    expected = r"probability = 1\.0: expected a finite value in \(0, 1\)"
+    with pytest.raises(ParameterError, match=expected):
         comfort.window_rms_p95(GRID, np.ones_like(GRID), None, probability=1.0)
 
 

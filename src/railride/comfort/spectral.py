@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from railride.errors import ParameterError, describe
+from railride import validation
 
 __all__ = ["check_probability", "check_psd_grid", "check_window_s", "trapezoid_weights"]
 
@@ -36,25 +36,15 @@ def check_psd_grid(frequency_hz: ArrayLike, psd: ArrayLike) -> tuple[np.ndarray,
     ParameterError
         If either fails the conditions above.
     """
-    f = np.asarray(frequency_hz, dtype=float)
-    if f.ndim != 1 or f.size < 2:
-        raise ParameterError(
-            f"frequency_hz must be a 1-D array of at least 2 frequencies [Hz]; "
-            f"got shape {f.shape}")
-    if not np.all(np.isfinite(f)) or f[0] < 0.0 or np.any(np.diff(f) <= 0.0):
-        raise ParameterError(
-            f"frequency_hz must be finite, >= 0 and strictly ascending [Hz]; got "
-            f"{describe(f)}")
+    f = validation.number_array("frequency_hz", frequency_hz, "Hz", minimum=0.0, ndim=1,
+                                min_size=2, increasing=True, what="frequencies")
     try:
         p = np.asarray(psd, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f"psd must be numeric [(m/s^2)^2/Hz]; got {describe(psd)}") from exc
+        raise validation.error("psd", psd, "numbers in (m/s^2)^2/Hz") from exc
     if p.ndim < 1 or p.shape[-1] != f.size:
-        raise ParameterError(
-            f"psd must have shape (..., {f.size}) to match frequency_hz; got {p.shape}")
-    if not np.all(np.isfinite(p)) or np.any(p < 0.0):
-        raise ParameterError(
-            f"psd must be finite and >= 0 [(m/s^2)^2/Hz]; got {describe(p)}")
+        raise validation.error("shape of psd", p.shape, f"(..., {f.size}) to match frequency_hz")
+    p = validation.number_array("psd", p, "(m/s^2)^2/Hz", minimum=0.0)
     return f, p
 
 
@@ -80,16 +70,10 @@ def trapezoid_weights(f: np.ndarray) -> np.ndarray:
 
 def check_probability(probability: float) -> float:
     """Check a probability in the open interval (0, 1) [-] and return it as a float."""
-    p = float(probability)
-    if not 0.0 < p < 1.0:
-        raise ParameterError(f"probability must lie in (0, 1); got {describe(probability)}")
-    return p
+    return validation.in_range("probability", probability, None, 0.0, 1.0, low_closed=False,
+                               high_closed=False)
 
 
 def check_window_s(window_s: float) -> float:
     """Check a window length, finite and > 0 [s], and return it as a float."""
-    t = float(window_s)
-    if not np.isfinite(t) or t <= 0.0:
-        raise ParameterError(
-            f"window_s must be a finite duration > 0 [s]; got {describe(window_s)}")
-    return t
+    return validation.positive_finite("window_s", window_s, "s", what="duration")
