@@ -168,7 +168,7 @@ def test_window_rms_p95_is_insensitive_to_node_count():
     # measured 2e-5 for this 1 Hz + 9 Hz spectrum; 1e-3 is the stated accuracy
     # (docs/accuracy.md, section 2, which quotes this test)
     assert_allclose(base, fine, rtol=1e-3)
-    with pytest.raises(ParameterError, match="max_nodes must be an integer >= 32"):
+    with pytest.raises(ParameterError, match=r"max_nodes = .*: expected an integer >= 32"):
         comfort.window_rms_p95(f, psd, None, max_nodes=8)
 
 

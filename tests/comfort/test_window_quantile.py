@@ -68,7 +68,7 @@ def test_karhunen_loeve_trace_equals_window_times_variance():
 
 
 def test_karhunen_loeve_rejects_odd_node_count():
-    with pytest.raises(ParameterError, match="n_nodes must be an even integer"):
+    with pytest.raises(ParameterError, match=r"n_nodes = .*: expected an even integer >= 2"):
         wq.karhunen_loeve_eigenvalues(GRID, np.ones_like(GRID), 5.0, n_nodes=33)
 
 

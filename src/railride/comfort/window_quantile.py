@@ -50,13 +50,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy import stats
 
+from railride import validation
 from railride.comfort.spectral import (
     check_probability,
     check_psd_grid,
     check_window_s,
     trapezoid_weights,
 )
-from railride.errors import ParameterError, describe
+from railride.errors import ParameterError
 
 __all__ = [
     "HARD_MAX_NODES",
@@ -167,7 +168,7 @@ def karhunen_loeve_eigenvalues(frequency_hz: ArrayLike, psd: ArrayLike, window_s
     if n_nodes is None:
         n_nodes = _choose_nodes(f, g, t)
     elif int(n_nodes) != n_nodes or n_nodes < 2 or n_nodes % 2:
-        raise ParameterError(f"n_nodes must be an even integer >= 2; got {describe(n_nodes)}")
+        raise validation.error("n_nodes", n_nodes, "an even integer >= 2")
     return _nystrom(f, g, t, int(n_nodes))[0]
 
 
@@ -314,8 +315,7 @@ def window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window
     live = var > 0.0
     if np.any(live):
         if int(max_nodes) != max_nodes or max_nodes < MIN_NODES:
-            raise ParameterError(f"max_nodes must be an integer >= {MIN_NODES}; got "
-                                 f"{describe(max_nodes)}")
+            raise validation.error("max_nodes", max_nodes, f"an integer >= {MIN_NODES}")
         a, p, shift = _lumped_terms(f, g[live], t, int(max_nodes))
         out[live] = np.sqrt(quadratic_form_quantile(a, p, prob) + shift)
     return out
