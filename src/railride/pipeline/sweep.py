@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from tqdm.auto import tqdm
 
+from railride import validation
 from railride.comfort import registry
-from railride.errors import ParameterError, describe
 from railride.io.files import write_csv
 from railride.model.vehicle import SCHEMA, Vehicle
 from railride.pipeline.ride import RideComfort, ride_comfort
@@ -57,7 +57,7 @@ class ParameterSweep:
         if field in self.results[0].values:
             return np.stack([r.values[field] for r in self.results])
         if not hasattr(self.results[0], field) or field in ("vehicle_name", "track_name"):
-            raise ParameterError(f"field = {field!r}: not an array field of RideComfort")
+            raise validation.error("field", field, "an array field of RideComfort")
         return np.stack([getattr(r, field) for r in self.results])
 
     @property
@@ -145,7 +145,7 @@ def parameter_sweep(vehicle: Vehicle, parameter: str, values: Sequence[float],
     """
     vals = np.asarray(values, dtype=float)
     if vals.ndim != 1 or vals.size == 0:
-        raise ParameterError(f"values = {describe(values)}: expected a non-empty list of numbers")
+        raise validation.error("values", values, "a non-empty list of numbers")
     # a count (carbody__bending_modes) is an integer parameter: pass whole numbers as int
     as_value = int if parameter in INTEGER_PARAMETERS else float
     vehicles = [vehicle.replace(**{parameter: as_value(v) if float(v).is_integer() else float(v)})
