@@ -93,10 +93,10 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
+from railride import validation
 from railride.comfort import measures as cm
 from railride.comfort.spectral import check_psd_grid, trapezoid_weights
 from railride.comfort.weighting import WeightingName, weighting_magnitude_squared
-from railride.errors import ParameterError, describe
 
 __all__ = [
     "MEASURES",
@@ -222,8 +222,8 @@ class Measure:
             The value, same shape [unit of the measure].
         """
         if self.kind != "mean_square":
-            raise ParameterError(f"measure {self.name!r}: kind {self.kind!r}; expected a "
-                                 "'mean_square' measure")
+            raise validation.error(f"kind of measure {self.name!r}", self.kind,
+                                   "a 'mean_square' measure")
         return self.formula(np.asarray(mean_square, dtype=float))
 
     def from_psd(self, frequency_hz: ArrayLike, psd: ArrayLike) -> np.ndarray:
@@ -266,8 +266,8 @@ class Measure:
             The value, shape (...) [m s⁻²].
         """
         if self.kind != "window_p95":
-            raise ParameterError(f"measure {self.name!r}: kind {self.kind!r}; expected a "
-                                 "'window_p95' measure")
+            raise validation.error(f"kind of measure {self.name!r}", self.kind,
+                                   "a 'window_p95' measure")
         return self.formula(cm.window_rms_p95(frequency_hz, weighted_psd, None))
 
     def from_record(self, record: RecordQuantities,
@@ -420,8 +420,7 @@ def measure(name: str, result: str | None = None) -> Measure:
         return _BY_NAME[name]
     if name in _BY_ALIAS:
         return _BY_ALIAS[name]
-    raise ParameterError(f"measure = {describe(name)}: expected one of "
-                         + ", ".join(_BY_NAME))
+    raise validation.error("measure", name, "one of " + ", ".join(_BY_NAME))
 
 
 def ride_measures(selectors: tuple[str, ...] | list[str] | None = None) -> tuple[Measure, ...]:
