@@ -72,7 +72,8 @@ def test_gaussian_quantile_matches_closed_form_and_printed_value():
 
 
 def test_gaussian_quantile_rejects_negative_rms():
-    with pytest.raises(ParameterError, match="a_w_rms must be finite and >= 0"):
+    expected = r"a_w_rms = -1\.0 m/s\^2: expected finite values >= 0 m/s\^2"
+    with pytest.raises(ParameterError, match=expected):
         comfort.nmv_gaussian_quantile(-1.0)
 
 
@@ -106,10 +107,12 @@ def test_weighted_rms_named_weighting_is_weighting_module():
 @pytest.mark.parametrize(
     ("freq", "psd", "match"),
     [
-        (np.array([0.0, 2.0, 1.0]), np.ones(3), "strictly ascending"),
-        (np.array([0.0, 1.0, 2.0]), np.ones(4), r"psd must have shape \(\.\.\., 3\)"),
-        (np.array([0.0, 1.0, 2.0]), np.array([1.0, -1.0, 1.0]), "psd must be finite and >= 0"),
-        (np.array([0.0, 1.0, 2.0]), np.array([1.0, np.nan, 1.0]), "psd must be finite"),
+        (np.array([0.0, 2.0, 1.0]), np.ones(3), "expected strictly increasing frequencies"),
+        (np.array([0.0, 1.0, 2.0]), np.ones(4), r"shape of psd = \(4,\): expected \(\.\.\., 3\)"),
+        (np.array([0.0, 1.0, 2.0]), np.array([1.0, -1.0, 1.0]),
+         r"psd = -1\.0 .* at index 1: expected finite values >= 0"),
+        (np.array([0.0, 1.0, 2.0]), np.array([1.0, np.nan, 1.0]),
+         "psd = nan .* at index 1: expected finite values"),
         (np.array([1.0]), np.ones(1), "at least 2 frequencies"),
     ],
 )
@@ -119,7 +122,7 @@ def test_bad_grid_or_psd_raise(freq, psd, match):
 
 
 def test_bad_weighting_type_raises():
-    with pytest.raises(ParameterError, match="weighting must be a weighting name"):
+    with pytest.raises(ParameterError, match=r"weighting = 3\.0: expected a weighting name"):
         comfort.weighted_rms(GRID, np.ones_like(GRID), 3.0)
 
 
@@ -165,7 +168,7 @@ def test_window_rms_p95_is_insensitive_to_node_count():
     # measured 2e-5 for this 1 Hz + 9 Hz spectrum; 1e-3 is the stated accuracy
     # (docs/accuracy.md, section 2, which quotes this test)
     assert_allclose(base, fine, rtol=1e-3)
-    with pytest.raises(ParameterError, match="max_nodes must be an integer >= 32"):
+    with pytest.raises(ParameterError, match=r"max_nodes = .*: expected an integer >= 32"):
         comfort.window_rms_p95(f, psd, None, max_nodes=8)
 
 
@@ -196,9 +199,11 @@ def test_zero_psd_gives_zero():
 
 
 def test_bad_window_and_probability_raise():
-    with pytest.raises(ParameterError, match="window_s must be a finite duration > 0"):
+    expected = r"window_s = 0\.0 s: expected a positive, finite duration"
+    with pytest.raises(ParameterError, match=expected):
         comfort.window_rms_p95(GRID, np.ones_like(GRID), None, window_s=0.0)
-    with pytest.raises(ParameterError, match=r"probability must lie in \(0, 1\)"):
+    expected = r"probability = 1\.0: expected a finite value in \(0, 1\)"
+    with pytest.raises(ParameterError, match=expected):
         comfort.window_rms_p95(GRID, np.ones_like(GRID), None, probability=1.0)
 
 
@@ -220,7 +225,7 @@ def test_mean_comfort_standard_wiring():
 
 def test_mean_comfort_standard_errors():
     f = GRID
-    expected = r"method must be one of \('karhunen_loeve', 'gamma'\)"
+    expected = r"method = 'imhof': expected one of 'karhunen_loeve', 'gamma'"
     with pytest.raises(ParameterError, match=expected):
         comfort.mean_comfort_standard(f, np.ones_like(f), method="imhof")
     with pytest.raises(ParameterError, match="psd_x and psd_y must be given together"):
@@ -240,7 +245,7 @@ def test_comfort_scale_boundaries(n, verdict):
 def test_comfort_verdict_vectorised_and_errors():
     out = comfort.comfort_verdict([0.5, 2.5, 6.0])
     assert list(out) == ["very comfortable", "medium", "very uncomfortable"]
-    with pytest.raises(ParameterError, match="comfort index must be finite and >= 0"):
+    with pytest.raises(ParameterError, match=r"n = -0\.1: expected finite comfort indices >= 0"):
         comfort.comfort_verdict(-0.1)
 
 
@@ -274,7 +279,8 @@ def test_sperling_index_of_sinusoid():
 
 
 def test_sperling_direction_error():
-    with pytest.raises(ParameterError, match=r"direction must be one of \('vertical', 'lateral'\)"):
+    expected = "direction = 'longitudinal': expected one of 'vertical', 'lateral'"
+    with pytest.raises(ParameterError, match=expected):
         comfort.sperling_index(GRID, np.ones_like(GRID), "longitudinal")
 
 
