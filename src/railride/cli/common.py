@@ -467,7 +467,6 @@ def write_csv(output: Path | None, header: Sequence[str] | Mapping[str, np.ndarr
     """
     from railride.io import files
 
-    header, columns = files.table_columns(header, columns)
     if output is not None:
         files.write_csv(output, header, columns, overwrite=overwrite,
                         allow_infinite=allow_infinite)

@@ -271,7 +271,8 @@ def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
     return data
 
 
-def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.ndarray], *,
+def write_table(handle: IO[str], header: Sequence[str] | Mapping[str, np.ndarray],
+                columns: Sequence[np.ndarray] | None = None, *,
                 allow_infinite: Collection[str] = ()) -> None:
     """Write equal-length columns as CSV text to an open stream (e.g. ``sys.stdout``).
 
@@ -282,10 +283,10 @@ def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.nda
     ----------
     handle : text stream
         Where to write.
-    header : sequence of str
-        Column names, written as one CSV line.
-    columns : sequence of array_like
-        One 1-D array per name, of equal lengths.
+    header : sequence of str, or mapping of str to array_like
+        Column names, written as one CSV line; or the whole table (a ``to_table()``).
+    columns : sequence of array_like, optional
+        One 1-D array per name, of equal lengths (omitted with a mapping).
     allow_infinite : collection of str, optional
         Columns where ±inf (never NaN) is a legitimate value and is written as ``inf``.
 
@@ -296,6 +297,7 @@ def write_table(handle: IO[str], header: Sequence[str], columns: Sequence[np.nda
         column not NaN throughout) or an infinity (outside ``allow_infinite``); nothing is
         written then.
     """
+    header, columns = table_columns(header, columns)
     _write_rows(handle, header, _as_data(header, columns, allow_infinite))
 
 

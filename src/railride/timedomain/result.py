@@ -125,8 +125,7 @@ class SimulationResult:
             If the file exists and ``overwrite`` is false, or is not a regular file.
         """
         table = self.to_table()
-        header, columns = list(table), list(table.values())
         if isinstance(path, (str, os.PathLike)):
-            write_csv(path, header, columns, overwrite=overwrite)
+            write_csv(path, table, overwrite=overwrite)
         else:
-            write_table(path, header, columns)
+            write_table(path, table)
