@@ -10,7 +10,7 @@ from numpy.testing import assert_array_equal
 
 from railride.comfort.p95_over_speed import (
     P95_RTOL,
-    corrected_over_speed,
+    corrected_proxy,
     max_inverse_speed_step,
 )
 from railride.errors import ParameterError
@@ -32,7 +32,7 @@ def _exact_of(correction):
 
 def test_smooth_correction_is_interpolated_within_the_tolerance_with_few_samples():
     truth, exact_at, calls = _exact_of(1.0 + 0.01 * np.sin(9.0 * X))
-    out = corrected_over_speed(X, PROXY, exact_at)
+    out = corrected_proxy(X, PROXY, exact_at)
     err = np.abs(out.values / truth - 1.0)
     assert err.max() <= P95_RTOL
     assert out.n_exact == sum(calls) == out.exact.sum()
@@ -45,7 +45,7 @@ def test_a_jump_falls_back_to_the_exact_value_around_it():
     # a correction that no spline resolves: the refinement ends with every speed next to
     # the jump computed exactly, and the ringing of the spline elsewhere stays below rtol
     truth, exact_at, _ = _exact_of(1.0 + 0.01 * (X > 0.5003))
-    out = corrected_over_speed(X, PROXY, exact_at)
+    out = corrected_proxy(X, PROXY, exact_at)
     jump = int(np.searchsorted(X, 0.5003))
     assert np.all(out.exact[jump - 1 : jump + 1])
     assert np.abs(out.values / truth - 1.0).max() <= P95_RTOL
@@ -53,7 +53,7 @@ def test_a_jump_falls_back_to_the_exact_value_around_it():
 
 def test_the_step_bound_places_the_first_nodes():
     truth, exact_at, _ = _exact_of(np.ones(X.size))
-    out = corrected_over_speed(X, PROXY, exact_at, max_step=0.01)
+    out = corrected_proxy(X, PROXY, exact_at, max_step=0.01)
     nodes = X[out.exact[:, 0]]
     assert np.diff(nodes).max() <= 0.01 + 1e-12
     assert_array_equal(out.values, truth)
@@ -67,7 +67,7 @@ def test_step_from_the_geometric_filter_period():
 
 def test_zero_proxy_and_zero_exact_give_zero():
     proxy = np.zeros((50, 1))
-    out = corrected_over_speed(np.arange(50.0), proxy, lambda i, _j: np.zeros(i.size))
+    out = corrected_proxy(np.arange(50.0), proxy, lambda i, _j: np.zeros(i.size))
     assert_array_equal(out.values, 0.0)
 
 
@@ -78,4 +78,4 @@ def test_zero_proxy_and_zero_exact_give_zero():
 ])
 def test_bad_input_is_refused(x, proxy, match):
     with pytest.raises(ParameterError, match=match):
-        corrected_over_speed(x, proxy, lambda i, _j: np.ones(i.size))
+        corrected_proxy(x, proxy, lambda i, _j: np.ones(i.size))

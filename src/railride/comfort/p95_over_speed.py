@@ -12,7 +12,7 @@ square, so the ratio
 (the exact quantile over its two-moment approximation) stays within about 1 % of one and
 varies smoothly with the speed v, while a_P95 itself swings by 25 % as the geometric
 filter of the wheelbase and the bogie spacing moves its notches across the carbody modes.
-:func:`corrected_over_speed` samples c at a subset of the requested speeds, one reference
+:func:`corrected_proxy` samples c at a subset of the requested speeds, one reference
 point at a time, and interpolates it with a cubic spline in the inverse speed 1/v (in
 which the geometric filter's oscillations are evenly spaced):
 
@@ -33,7 +33,8 @@ exactly: the method falls back to the exact estimate there instead of guessing. 
 sampled speeds the value *is* the exact estimate. The accepted estimate is that of the
 coarser spline; the final spline has every node of it and more, so its error is smaller in
 practice (measured in tests/pipeline/test_ride_p95_fast.py and docs/accuracy.md,
-section 2).
+section 2). The same refinement runs along a parameter in a sweep, c then being a function
+of the parameter value at each (speed, point) (:mod:`railride.pipeline.p95_over_values`).
 
 References
 ----------
@@ -56,7 +57,8 @@ from scipy.interpolate import CubicSpline
 from railride import validation
 
 __all__ = ["CONTENT_FRACTION", "INITIAL_NODES", "NODES_PER_PERIOD", "P95_RTOL",
-           "CorrectedOverSpeed", "ExactAt", "corrected_over_speed", "max_inverse_speed_step"]
+           "CorrectedProxy", "ExactAt", "corrected_proxy", "first_nodes",
+           "max_inverse_speed_step"]
 
 INITIAL_NODES = 17
 """Speeds sampled exactly before the first held-out check, per reference point [-]."""
@@ -80,18 +82,19 @@ given (speed, point) pairs, two int arrays of equal length, one value per pair."
 
 
 @dataclass(frozen=True)
-class CorrectedOverSpeed:
-    """The corrected proxy at every speed and what it cost.
+class CorrectedProxy:
+    """The corrected proxy at every node of x (a speed, a parameter value) and what it cost.
 
     Attributes
     ----------
     values : numpy.ndarray
-        a_P95 at every (speed, point), shape (n_speeds, n_points) [m s⁻²].
+        a_P95 at every (x, series), shape (n_x, n_series): series are the reference points
+        over speed, the (speed, point) pairs over a parameter [m s⁻²].
     exact : numpy.ndarray
-        Whether a value is the exact estimate (a sampled speed), same shape [-].
+        Whether a value is the exact estimate (a sampled x), same shape [-].
     error_estimate : numpy.ndarray
-        Largest held-out relative error of the accepted intervals, per point
-        (n_points,); 0 where every speed was computed exactly [-].
+        Largest held-out relative error of the accepted intervals, per series
+        (n_series,); 0 where every x was computed exactly [-].
     n_exact : int
         Number of exact estimates computed (spectra) [-].
     """
@@ -138,8 +141,8 @@ def _ratio(exact: np.ndarray, proxy: np.ndarray) -> np.ndarray:
     return np.where(safe, exact / np.where(safe, proxy, 1.0), 1.0)
 
 
-def _initial_nodes(x: np.ndarray, count: int, max_step: float) -> np.ndarray:
-    """Indices of the first nodes: ``count`` spread evenly, and no step above ``max_step``.
+def first_nodes(x: np.ndarray, count: int, max_step: float) -> np.ndarray:
+    """First nodes of :func:`corrected_proxy`: ``count`` evenly spread, no step > max_step.
 
     Where two neighbouring points of x are already farther apart than ``max_step`` both
     are nodes.
@@ -156,34 +159,73 @@ def _initial_nodes(x: np.ndarray, count: int, max_step: float) -> np.ndarray:
     return np.unique(np.concatenate([even, dense]))
 
 
-def corrected_over_speed(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
-                         rtol: float = P95_RTOL, initial_nodes: int = INITIAL_NODES,
-                         max_step: float = np.inf) -> CorrectedOverSpeed:
-    """The exact estimate at sampled speeds, the spline-corrected proxy in between.
+def _splines_at(x: np.ndarray, ratio: np.ndarray, exact: np.ndarray, series: np.ndarray,
+                at: np.ndarray) -> np.ndarray:
+    """The spline through each series' nodes, at ``at`` (one x index per entry of series).
+
+    Series with the same nodes share one :class:`~scipy.interpolate.CubicSpline` over
+    their columns (the same knots and the same system for every column).
+    """
+    out = np.empty(series.size)
+    columns = np.unique(series)
+    groups: dict[bytes, list[int]] = {}
+    for j in columns:
+        groups.setdefault(np.flatnonzero(exact[:, j]).tobytes(), []).append(int(j))
+    group_of = np.empty(exact.shape[1], dtype=int)
+    for g, cols in enumerate(groups.values()):
+        group_of[cols] = g
+    order = np.argsort(group_of[series], kind="stable")
+    bounds = np.searchsorted(group_of[series][order], np.arange(len(groups) + 1))
+    for g, (key, cols) in enumerate(groups.items()):
+        here = order[bounds[g]:bounds[g + 1]]
+        nodes = np.frombuffer(key, dtype=np.intp)
+        if nodes.size < 2:
+            out[here] = ratio[nodes[0], series[here]]
+            continue
+        cols_ = np.asarray(cols)
+        points, where = np.unique(at[here], return_inverse=True)
+        values = CubicSpline(x[nodes], ratio[np.ix_(nodes, cols_)], axis=0)(x[points])
+        out[here] = values[where, np.searchsorted(cols_, series[here])]
+    return out
+
+
+def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
+                    rtol: float = P95_RTOL, initial_nodes: int = INITIAL_NODES,
+                    max_step: float = np.inf, first: np.ndarray | None = None
+                    ) -> CorrectedProxy:
+    """The exact estimate at sampled x, the spline-corrected proxy in between.
+
+    Over speed (the pipeline's use) x is 1/v and the series are the reference points;
+    over a parameter sweep (:mod:`railride.pipeline.p95_over_values`) x is the parameter
+    value and the series are the (speed, point) pairs.
 
     Parameters
     ----------
     x : numpy.ndarray
-        The interpolation variable at each speed, strictly ascending, shape (n_speeds,):
-        the pipeline passes the inverse speed 1/v [s m⁻¹], in which the geometric filter's
+        The interpolation variable, strictly ascending, shape (n_x,): over speed the
+        pipeline passes the inverse speed 1/v [s m⁻¹], in which the geometric filter's
         oscillations are evenly spaced (phase ω·d/v for a wheelset spacing d).
     proxy : numpy.ndarray
-        The cheap estimate (moment-matched gamma) at every (speed, point), >= 0, shape
-        (n_speeds, n_points) [m s⁻²].
+        The cheap estimate (moment-matched gamma) at every (x, series), >= 0, shape
+        (n_x, n_series) [m s⁻²].
     exact_at : callable
-        The exact estimate of (speed index, point index) pairs (:data:`ExactAt`) [m s⁻²].
+        The exact estimate of (x index, series index) pairs (:data:`ExactAt`) [m s⁻²].
     rtol : float, optional
         Held-out tolerance on the relative error of the interpolated correction [-].
     initial_nodes : int, optional
-        Speeds sampled before the first check, per point (>= 4) [-].
+        x sampled before the first check, per series (>= 4) [-].
     max_step : float, optional
         Largest step in x between the initial nodes [unit of x]: a bound from the physics
         on how fast c can oscillate, so that the first held-out checks cannot be fooled by
         a whole oscillation between two nodes (see :func:`max_inverse_speed_step`).
+    first : numpy.ndarray, optional
+        The first nodes of each series, a boolean mask of the shape of ``proxy`` that holds
+        the first and the last x of every series; replaces ``initial_nodes`` and
+        ``max_step`` (a parameter sweep's first nodes depend on the speed) [-].
 
     Returns
     -------
-    CorrectedOverSpeed
+    CorrectedProxy
     """
     v = np.asarray(x, dtype=float)
     proxy = np.asarray(proxy, dtype=float)
@@ -202,11 +244,17 @@ def corrected_over_speed(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
     estimate = np.zeros(n_points)
     if not max_step > 0.0:
         raise validation.error("max_step", max_step, "a step > 0")
-    start = _initial_nodes(v, int(initial_nodes), float(max_step))
-    # per point: the open intervals (index pairs) whose midpoint is still to be checked
-    open_intervals = [list(itertools.pairwise(start)) for _ in range(n_points)]
-    pairs_i = np.repeat(start[None, :], n_points, axis=0).ravel()
-    pairs_j = np.repeat(np.arange(n_points), start.size)
+    if first is None:
+        first = np.zeros(proxy.shape, dtype=bool)
+        first[first_nodes(v, int(initial_nodes), float(max_step))] = True
+    elif (np.shape(first) != proxy.shape or not np.all(first[0])
+          or not np.all(first[-1])):
+        raise validation.error("first", np.shape(first), f"a boolean mask of shape "
+                               f"{proxy.shape} holding the first and last x of each series")
+    # per series: the open intervals (index pairs) whose midpoint is still to be checked
+    open_intervals = [list(itertools.pairwise(np.flatnonzero(first[:, j])))
+                      for j in range(n_points)]
+    pairs_j, pairs_i = np.nonzero(np.asarray(first, dtype=bool).T)
     values = exact_at(pairs_i, pairs_j)
     known[pairs_i, pairs_j] = values
     ratio[pairs_i, pairs_j] = _ratio(values, proxy[pairs_i, pairs_j])
@@ -218,12 +266,7 @@ def corrected_over_speed(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
         mid_i = np.array([(a + b) // 2 for intervals in todo for a, b in intervals], dtype=int)
         mid_j = np.array([j for j, intervals in enumerate(todo) for _ in intervals], dtype=int)
         # held-out prediction from the nodes known before this round
-        predicted = np.empty(mid_i.size)
-        for j in range(n_points):
-            here = mid_j == j
-            if np.any(here):
-                nodes = np.flatnonzero(exact[:, j])
-                predicted[here] = CubicSpline(v[nodes], ratio[nodes, j])(v[mid_i[here]])
+        predicted = _splines_at(v, ratio, exact, mid_j, mid_i)
         values = exact_at(mid_i, mid_j)
         known[mid_i, mid_j] = values
         ratio[mid_i, mid_j] = _ratio(values, proxy[mid_i, mid_j])
@@ -242,10 +285,9 @@ def corrected_over_speed(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
                 else:
                     estimate[j] = max(estimate[j], e)
             open_intervals[j] = refined
-    out = np.empty(proxy.shape)
-    for j in range(n_points):
-        nodes = np.flatnonzero(exact[:, j])
-        c = CubicSpline(v[nodes], ratio[nodes, j])(v) if nodes.size > 1 else ratio[nodes, j]
-        out[:, j] = np.where(exact[:, j], known[:, j], c * proxy[:, j])
-    return CorrectedOverSpeed(values=out, exact=exact, error_estimate=estimate,
+    every_i = np.repeat(np.arange(v.size), n_points)
+    every_j = np.tile(np.arange(n_points), v.size)
+    c = _splines_at(v, ratio, exact, every_j, every_i).reshape(proxy.shape)
+    out = np.where(exact, known, c * proxy)
+    return CorrectedProxy(values=out, exact=exact, error_estimate=estimate,
                               n_exact=int(exact.sum()))

@@ -462,10 +462,10 @@ def _content_top_hz(f: np.ndarray, psd: np.ndarray) -> float:
 def _p95_interpolated(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measure,
                       proxy: np.ndarray, top_hz: float,
                       cached: Mapping[int, tuple[np.ndarray, np.ndarray]]
-                      ) -> p95_over_speed.CorrectedOverSpeed:
+                      ) -> p95_over_speed.CorrectedProxy:
     """The EN 12299 estimate of measure ``m`` at every speed, exact at sampled speeds.
 
-    :func:`railride.comfort.p95_over_speed.corrected_over_speed` in 1/v; ``proxy`` is the
+    :func:`railride.comfort.p95_over_speed.corrected_proxy` in 1/v; ``proxy`` is the
     moment-matched estimate at every speed [m s⁻²], ``top_hz`` bounds the weighted
     content [Hz]; ``cached`` maps an index into ``speeds`` to the converged grid [Hz] and
     weighted spectra (points, nf) [(m s⁻²)² Hz⁻¹] kept from the first pass.
@@ -506,9 +506,9 @@ def _p95_interpolated(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measur
         return got[inv, point_index]
 
     step = p95_over_speed.max_inverse_speed_step(sums.spread_m, top_hz)
-    out = p95_over_speed.corrected_over_speed(1.0 / unique, proxy[first], exact_at,
+    out = p95_over_speed.corrected_proxy(1.0 / unique, proxy[first], exact_at,
                                               max_step=step)
-    return p95_over_speed.CorrectedOverSpeed(
+    return p95_over_speed.CorrectedProxy(
         values=out.values[inverse], exact=out.exact[inverse],
         error_estimate=out.error_estimate, n_exact=out.n_exact)
 
@@ -563,90 +563,182 @@ def ride_comfort(vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
         non-finite number: a singular system, a PSD or integral that overflows, a measure
         that comes out NaN or infinite.
     """
-    model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
-    spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
-    band = _check_band(band_hz)
-    rtol = _check_rtol(rtol)
-    speeds = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
-    unknown = [m for m in measures if m not in MEASURES]
-    if unknown or not measures:
-        raise validation.error("measures", list(measures),
-                               f"a non-empty subset of {list(MEASURES)}")
-    if en12299_method not in EN12299_METHODS:
-        raise validation.error("en12299_method", en12299_method,
-                               "one of " + ", ".join(EN12299_METHODS))
-    wanted = registry.ride_measures(list(measures))
-    # the PSD forms' inputs: one integrated mean square per weighting (None = unweighted)
-    weights = sorted({m.weighting for m in wanted if m.kind != "derived"}, key=str)
-    quantiles = [m for m in wanted if m.kind == "window_p95"]
-    track_wavenumber_warning(spectrum, band, speeds)
-    interpolate = (en12299_method == "interpolated"
-                   and np.unique(speeds).size >= EXACT_BELOW)
+    run = _RidePass(vehicle, speed_m_s, track=track, band_hz=band_hz, rtol=rtol, x_m=x_m,
+                    measures=measures, max_points=max_points, progress=progress,
+                    en12299=en12299_method)
+    if run.interpolate:
+        run.interpolate_over_speed()
+    return run.result()
 
-    vehicle_ = model.vehicle
-    spread = vehicle_.carbody.bogie_semi_spacing + vehicle_.bogie.semi_wheelbase
-    max_level = int(np.floor(np.log2(max(max_points - 1, 4))))
-    level = np.minimum(_initial_level(band, speeds, spread), max_level)
-    grid = _NestedGrid(model, band, int(level.min()))
-    extra = np.atleast_1d(np.asarray(x_m, dtype=float))
-    sums = _MeanSquares(grid, spectrum, extra, weights, band, rtol, max_level, spread)
-    npts = sums.npts
-    # exact: the a_P95 itself; interpolated: the moment-matched proxy, corrected below
-    p95 = {m.name: np.full((speeds.size, npts), np.nan) for m in quantiles}
-    top_hz = {m.name: 0.0 for m in quantiles}
-    kept: dict[str, dict[int, tuple[np.ndarray, np.ndarray]]] = {m.name: {} for m in quantiles}
-    kept_elements = [0]
-    keep = interpolate and np.unique(speeds).size <= _SPECTRA_CACHE_MAX_SPEEDS
 
-    def window_quantiles(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
-        # y holds |W|²·PSD per (weighting, point), on the converged grid of each case.
-        for m in quantiles:
-            block = y[:, weights.index(m.weighting)]
-            if interpolate:
-                top_hz[m.name] = max(top_hz[m.name], _content_top_hz(f, block))
-                p95[m.name][cases] = wq.window_rms_quantile_gamma(
+EN12299Pass = Literal["interpolated", "exact", "proxy", "both"]
+"""What the pass over every speed computes of the EN 12299 estimate: ``"exact"`` the
+estimate itself; ``"interpolated"`` the moment-matched proxy (and the spectra and content
+top that :meth:`_RidePass.interpolate_over_speed` needs), the exact estimate following at
+sampled speeds; ``"proxy"`` the proxy only; ``"both"`` the proxy and the exact estimate
+(at the speeds of ``exact_speeds``, all by default)."""
+
+
+class _RidePass:
+    """One ride-comfort computation: the pass over every speed, then the EN 12299 estimate.
+
+    :func:`ride_comfort` is this pass followed by :meth:`result`; a parameter sweep
+    (:mod:`railride.pipeline.p95_over_values`) runs it for many vehicles with the proxy
+    only, releases each (:meth:`release`), and asks :meth:`exact_window_p95` for the exact
+    estimates it samples across the values.
+    """
+
+    def __init__(self, vehicle: Vehicle | VehicleModel, speed_m_s: ArrayLike, *,
+                 track: str | TrackSpectrum, band_hz: Sequence[float], rtol: float,
+                 x_m: ArrayLike, measures: Sequence[str], max_points: int, progress: bool,
+                 en12299: EN12299Pass, exact_speeds: np.ndarray | None = None) -> None:
+        model = vehicle if isinstance(vehicle, VehicleModel) else assemble_model(vehicle)
+        spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
+        band = _check_band(band_hz)
+        rtol = _check_rtol(rtol)
+        speeds = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
+        unknown = [m for m in measures if m not in MEASURES]
+        if unknown or not measures:
+            raise validation.error("measures", list(measures),
+                                   f"a non-empty subset of {list(MEASURES)}")
+        if en12299 not in (*EN12299_METHODS, "proxy", "both"):
+            raise validation.error("en12299_method", en12299,
+                                   "one of " + ", ".join(EN12299_METHODS))
+        wanted = registry.ride_measures(list(measures))
+        # the PSD forms' inputs: one integrated mean square per weighting (None = unweighted)
+        weights = sorted({m.weighting for m in wanted if m.kind != "derived"}, key=str)
+        quantiles = [m for m in wanted if m.kind == "window_p95"]
+        track_wavenumber_warning(spectrum, band, speeds)
+        interpolate = (en12299 == "interpolated" and np.unique(speeds).size >= EXACT_BELOW)
+        mode = "exact" if en12299 == "interpolated" and not interpolate else en12299
+
+        vehicle_ = model.vehicle
+        spread = vehicle_.carbody.bogie_semi_spacing + vehicle_.bogie.semi_wheelbase
+        max_level = int(np.floor(np.log2(max(max_points - 1, 4))))
+        level = np.minimum(_initial_level(band, speeds, spread), max_level)
+        self.model, self.spectrum, self.band, self.rtol = model, spectrum, band, rtol
+        self.speeds, self.measures, self.wanted = speeds, tuple(measures), wanted
+        self.weights, self.quantiles, self.interpolate = weights, quantiles, interpolate
+        self._extra = np.atleast_1d(np.asarray(x_m, dtype=float))
+        self._grid_level, self._max_level, self._spread = int(level.min()), max_level, spread
+        self.sums: _MeanSquares | None = self._new_sums()
+        sums = self.sums
+        npts = sums.npts
+        # exact: the a_P95 itself; interpolated/proxy: the moment-matched proxy
+        self.p95 = {m.name: np.full((speeds.size, npts), np.nan) for m in quantiles}
+        # "both": the exact a_P95 beside the proxy
+        self.p95_exact = ({m.name: np.full((speeds.size, npts), np.nan) for m in quantiles}
+                          if mode == "both" else {})
+        self.top_hz = {m.name: 0.0 for m in quantiles}
+        kept: dict[str, dict[int, tuple[np.ndarray, np.ndarray]]] = {
+            m.name: {} for m in quantiles}
+        self.kept = kept
+        kept_elements = [0]
+        keep = interpolate and np.unique(speeds).size <= _SPECTRA_CACHE_MAX_SPEEDS
+
+        def window_quantiles(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
+            # y holds |W|²·PSD per (weighting, point), on the converged grid of each case.
+            for m in quantiles:
+                block = y[:, weights.index(m.weighting)]
+                if mode == "exact":
+                    self.p95[m.name][cases] = m.from_weighted_psd(f, block)
+                    continue
+                self.p95[m.name][cases] = wq.window_rms_quantile_gamma(
                     f, block, cc.EN12299_WINDOW_S, cc.EN12299_PERCENTILE / 100.0,
                     n_nodes=wq.MAX_NODES)
-                if keep and kept_elements[0] + block.size <= _SPECTRA_CACHE_ELEMENTS:
-                    kept_elements[0] += block.size
-                    for k, case in enumerate(cases):
-                        kept[m.name][int(case)] = (f, block[k].copy())
+                if mode == "both":
+                    sel = (np.ones(cases.size, dtype=bool) if exact_speeds is None
+                           else exact_speeds[cases])
+                    if np.any(sel):
+                        self.p95_exact[m.name][cases[sel]] = m.from_weighted_psd(f, block[sel])
+                if interpolate:
+                    self.top_hz[m.name] = max(self.top_hz[m.name], _content_top_hz(f, block))
+                    if keep and kept_elements[0] + block.size <= _SPECTRA_CACHE_ELEMENTS:
+                        kept_elements[0] += block.size
+                        for k, case in enumerate(cases):
+                            kept[m.name][int(case)] = (f, block[k].copy())
+
+        bar = tqdm(total=speeds.size, disable=None if progress else True, unit="speed",
+                   desc="ride comfort")
+        self.integrals = sums.run(speeds, window_quantiles if quantiles else None,
+                                  on_progress=bar.update)
+        bar.close()
+        result = self.integrals
+        err = 0.5 * result.rel_error  # relative error of an RMS value is half its square's
+        if not np.all(result.converged):
+            worst = int(np.argmax(err))
+            warnings.warn(
+                f"ride_comfort: relative accuracy {err[worst]:.2g} reached at "
+                f"{speeds[worst] * 3.6:.4g} km/h with {result.n_points[worst]} frequencies, "
+                f"not the {rtol:g} asked for; raise max_points or relax rtol",
+                AccuracyWarning, stacklevel=3)
+        self.error_estimate = err
+        self.x_m, self.point_names = sums.labels["x"], tuple(sums.labels["names"])
+
+    def _new_sums(self) -> _MeanSquares:
+        """The mean squares' engine on a new nested grid (the same grids as the first pass)."""
+        grid = _NestedGrid(self.model, self.band, self._grid_level)
+        return _MeanSquares(grid, self.spectrum, self._extra, self.weights, self.band,
+                            self.rtol, self._max_level, self._spread)
+
+    def release(self) -> None:
+        """Drop the response functions and spectra held for later passes (memory)."""
+        self.sums = None
+        self.kept = {}
+
+    def interpolate_over_speed(self) -> None:
+        """Replace each proxy by the spline-corrected estimate over speed (exact at nodes)."""
+        sums = self.sums if self.sums is not None else self._new_sums()
+        for m in self.quantiles:
+            self.p95[m.name] = _p95_interpolated(sums, self.speeds, m, self.p95[m.name],
+                                                 self.top_hz[m.name],
+                                                 self.kept.pop(m.name, {})).values
+
+    def exact_window_p95(self, m: registry.Measure, speed_index: np.ndarray,
+                         point_index: np.ndarray) -> np.ndarray:
+        """The exact EN 12299 estimate of ``m`` at (speed, point) index pairs [m s⁻²].
+
+        A new pass over the speeds asked for, on the same grids as the first pass (so the
+        same spectra), after :meth:`release` on a new nested grid.
+        """
+        sums = self.sums if self.sums is not None else self._new_sums()
+        cases, inv = np.unique(speed_index, return_inverse=True)
+        want = np.zeros((cases.size, sums.npts), dtype=bool)
+        want[inv, point_index] = True
+        got = np.full(want.shape, np.nan)
+        block = sums.weights.index(m.weighting)
+
+        def hook(done: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
+            sel = want[done]
+            part = np.full(sel.shape, np.nan)
+            part[sel] = m.from_weighted_psd(f, y[:, block][sel])
+            got[done] = part
+
+        sums.run(self.speeds[cases], hook)
+        return got[inv, point_index]
+
+    def result(self, p95: Mapping[str, np.ndarray] | None = None) -> RideComfort:
+        """The measures as a :class:`RideComfort` (``p95``: EN 12299 values to use)."""
+        p95 = self.p95 if p95 is None else p95
+        speeds, integrals = self.speeds, self.integrals
+        npts = len(self.point_names)
+        ms = {w: integrals.values[:, k * npts:(k + 1) * npts]
+              for k, w in enumerate(self.weights)}
+        values: dict[str, np.ndarray] = {}
+        for m in self.wanted:              # registry order: sources before derived measures
+            if m.kind == "mean_square":
+                values[m.name] = m.from_mean_square(ms[m.weighting])
+            elif m.kind == "window_p95":
+                values[m.name] = p95[m.name]
             else:
-                p95[m.name][cases] = m.from_weighted_psd(f, block)
-
-    bar = tqdm(total=speeds.size, disable=None if progress else True, unit="speed",
-               desc="ride comfort")
-    result = sums.run(speeds, window_quantiles if quantiles else None, on_progress=bar.update)
-    bar.close()
-    err = 0.5 * result.rel_error  # relative error of an RMS value is half that of its square
-    if not np.all(result.converged):
-        worst = int(np.argmax(err))
-        warnings.warn(
-            f"ride_comfort: relative accuracy {err[worst]:.2g} reached at "
-            f"{speeds[worst] * 3.6:.4g} km/h with {result.n_points[worst]} frequencies, "
-            f"not the {rtol:g} asked for; raise max_points or relax rtol", AccuracyWarning,
-            stacklevel=2)
-    if interpolate:
-        for m in quantiles:
-            p95[m.name] = _p95_interpolated(sums, speeds, m, p95[m.name], top_hz[m.name],
-                                            kept.pop(m.name)).values
-    ms = {w: result.values[:, k * npts:(k + 1) * npts] for k, w in enumerate(weights)}
-    used = result.n_points
-    x_all, names = sums.labels["x"], sums.labels["names"]
-
-    values: dict[str, np.ndarray] = {}
-    for m in wanted:                   # registry order: sources before derived measures
-        if m.kind == "mean_square":
-            values[m.name] = m.from_mean_square(ms[m.weighting])
-        elif m.kind == "window_p95":
-            values[m.name] = p95[m.name]
-        else:
-            values[m.name] = m.formula(*(values[src] for src in m.sources))
-    _check_finite(values, speeds, names)
-    nan = np.full((speeds.size, npts), np.nan)
-    return RideComfort(
-        vehicle_name=vehicle_.name, track_name=spectrum.name, band_hz=band,
-        speed_m_s=speeds, x_m=np.asarray(x_all), point_names=tuple(names),
-        values={m.name: values.get(m.name, nan) for m in registry.ride_measures()},
-        rtol=rtol, error_estimate=err, n_frequencies=used, measures=tuple(measures),
-    )
+                values[m.name] = m.formula(*(values[src] for src in m.sources))
+        _check_finite(values, speeds, self.point_names)
+        nan = np.full((speeds.size, npts), np.nan)
+        return RideComfort(
+            vehicle_name=self.model.vehicle.name, track_name=self.spectrum.name,
+            band_hz=self.band, speed_m_s=speeds, x_m=np.asarray(self.x_m),
+            point_names=self.point_names,
+            values={m.name: values.get(m.name, nan) for m in registry.ride_measures()},
+            rtol=self.rtol, error_estimate=self.error_estimate,
+            n_frequencies=integrals.n_points, measures=self.measures,
+        )

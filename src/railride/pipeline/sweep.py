@@ -246,6 +246,21 @@ def sweep_results(vehicle: Vehicle, parameter: str, values: Sequence[float] | np
     speeds = np.atleast_1d(check_speed(speeds_m_s)).astype(float).ravel()
     from tqdm.auto import tqdm  # the progress bar only (0.1 s of start-up otherwise)
 
+    from railride.pipeline import p95_over_values as over_values
+
+    if over_values.shares_over_values(parameter, vals, speeds.size, options):
+        # the EN 12299 estimate sampled across the values, a block of them at a time
+        size = over_values.block_size(speeds.size, 3 + np.size(options.get("x_m", ())))
+        size = -(-vals.size // -(-vals.size // size))        # equal blocks
+        bar = tqdm(total=vals.size, disable=None if progress else True, desc=parameter,
+                   unit="value")
+        for start in range(0, vals.size, size):
+            block = slice(start, start + size)
+            results = over_values.sweep_block(vehicles[block], vals[block], speeds, options)
+            bar.update(len(results))
+            yield from zip((float(v) for v in vals[block]), results, strict=True)
+        bar.close()
+        return
     for value, v in zip(vals, tqdm(vehicles, disable=None if progress else True,
                                    desc=parameter, unit="value"), strict=True):
         if speed_chunk is None or speeds.size <= speed_chunk:
