@@ -79,3 +79,17 @@ def test_a_unit_string_still_loads_pint(tmp_path: Path) -> None:
     status, modules = imported_by(["modes", str(vehicle)], tmp_path)
     assert status == 0
     assert loaded(modules, "pint")
+
+
+def test_a_comfort_map_loads_no_interpolation_optimisation_or_statistics(tmp_path: Path
+                                                                          ) -> None:
+    # 40 speeds: the EN 12299 estimate interpolated over speed (railride.comfort.
+    # p95_over_speed), whose spline once pulled in scipy.interpolate (with scipy.optimize
+    # and scipy.sparse: 0.3-0.6 s of the command)
+    status, modules = imported_by(["comfort", "--speed", "40:235:5", "--json"], tmp_path)
+    assert status == 0
+    assert loaded(modules, "railride.comfort.p95_over_speed")
+    heavy = sorted(p for p in ("scipy.optimize", "scipy.interpolate", "scipy.sparse",
+                               "scipy.signal", "scipy.stats", "matplotlib", "pint", "pandas",
+                               "dask") if loaded(modules, p))
+    assert heavy == []

@@ -260,3 +260,12 @@ def test_python_m_railride_runs_a_command(tmp_path):
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("frequency_hz,centre_re")
     assert result.stderr.startswith("wrote standard output: 2 frequencies")
+
+
+def test_json_text_names_the_path_of_a_non_finite_value() -> None:
+    from railride.cli.common import json_text
+    from railride.errors import ParameterError
+
+    assert json_text({"a": [1.0, None]}) == '{\n  "a": [\n    1.0,\n    null\n  ]\n}'
+    with pytest.raises(ParameterError, match=r"results\[1\]\.points\.centre\.wz = nan"):
+        json_text({"results": [{"points": {}}, {"points": {"centre": {"wz": float("nan")}}}]})

@@ -489,8 +489,13 @@ def json_text(data: object, *, ensure_ascii: bool = True) -> str:
             for i, item in enumerate(value):
                 check(item, f"{path}[{i}]")
 
-    check(data, "")
-    return json.dumps(data, indent=2, ensure_ascii=ensure_ascii, allow_nan=False)
+    try:
+        return json.dumps(data, indent=2, ensure_ascii=ensure_ascii, allow_nan=False)
+    except ValueError:
+        # json names no key: find the first non-finite value's path (walking every value
+        # up front cost more than the dump itself, 0.1 s for a 1000-speed comfort map)
+        check(data, "")
+        raise
 
 
 def write_text(output: Path | None, text: str, *, overwrite: bool = False) -> None:

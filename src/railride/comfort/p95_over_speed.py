@@ -52,9 +52,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from railride import validation
+from railride.comfort.cubic_spline import cubic_spline_at
 
 __all__ = ["CONTENT_FRACTION", "INITIAL_NODES", "NODES_PER_PERIOD", "P95_RTOL",
            "CorrectedProxy", "ExactAt", "corrected_proxy", "first_nodes",
@@ -163,8 +163,9 @@ def _splines_at(x: np.ndarray, ratio: np.ndarray, exact: np.ndarray, series: np.
                 at: np.ndarray) -> np.ndarray:
     """The spline through each series' nodes, at ``at`` (one x index per entry of series).
 
-    Series with the same nodes share one :class:`~scipy.interpolate.CubicSpline` over
-    their columns (the same knots and the same system for every column).
+    The not-a-knot cubic spline (:func:`railride.comfort.cubic_spline.cubic_spline_at`,
+    scipy's CubicSpline without its import); series with the same nodes share one solve
+    over their columns.
     """
     out = np.empty(series.size)
     columns = np.unique(series)
@@ -184,7 +185,7 @@ def _splines_at(x: np.ndarray, ratio: np.ndarray, exact: np.ndarray, series: np.
             continue
         cols_ = np.asarray(cols)
         points, where = np.unique(at[here], return_inverse=True)
-        values = CubicSpline(x[nodes], ratio[np.ix_(nodes, cols_)], axis=0)(x[points])
+        values = cubic_spline_at(x[nodes], ratio[np.ix_(nodes, cols_)], x[points])
         out[here] = values[where, np.searchsorted(cols_, series[here])]
     return out
 
