@@ -79,3 +79,24 @@ def test_zero_proxy_and_zero_exact_give_zero():
 def test_bad_input_is_refused(x, proxy, match):
     with pytest.raises(ParameterError, match=match):
         corrected_proxy(x, proxy, lambda i, _j: np.ones(i.size))
+
+
+def test_a_midpoint_that_fits_by_chance_is_confirmed_by_its_halves():
+    # c = 1 + 0.01 sin(2πx/16) on 17 points: the line through the ends predicts the
+    # midpoint exactly, so one check accepts three nodes and misses the quarter points by
+    # 1 %; with confirm_wider_than the halves are checked too and the curve is resolved
+    x = np.arange(17.0)
+    proxy = np.ones((17, 1))
+    truth = (1.0 + 0.01 * np.sin(2.0 * np.pi * x / 16.0))[:, None]
+    first = np.zeros((17, 1), dtype=bool)
+    first[[0, -1]] = True
+
+    def exact_at(i, j):
+        return truth[i, j]
+
+    once = corrected_proxy(x, proxy, exact_at, first=first)
+    assert once.n_exact == 3
+    assert np.abs(once.values / truth - 1.0).max() > 0.009
+    confirmed = corrected_proxy(x, proxy, exact_at, first=first, confirm_wider_than=8)
+    assert confirmed.n_exact > 3
+    assert np.abs(confirmed.values / truth - 1.0).max() <= P95_RTOL

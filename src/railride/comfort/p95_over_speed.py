@@ -192,8 +192,8 @@ def _splines_at(x: np.ndarray, ratio: np.ndarray, exact: np.ndarray, series: np.
 
 def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
                     rtol: float = P95_RTOL, initial_nodes: int = INITIAL_NODES,
-                    max_step: float = np.inf, first: np.ndarray | None = None
-                    ) -> CorrectedProxy:
+                    max_step: float = np.inf, first: np.ndarray | None = None,
+                    confirm_wider_than: int | None = None) -> CorrectedProxy:
     """The exact estimate at sampled x, the spline-corrected proxy in between.
 
     Over speed (the pipeline's use) x is 1/v and the series are the reference points;
@@ -223,6 +223,11 @@ def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
         The first nodes of each series, a boolean mask of the shape of ``proxy`` that holds
         the first and the last x of every series; replaces ``initial_nodes`` and
         ``max_step`` (a parameter sweep's first nodes depend on the speed) [-].
+    confirm_wider_than : int, optional
+        An interval wider than this many steps of x is accepted only when the checks of
+        its two halves pass too (one more level of held-out checks): a single midpoint can
+        fit by chance while a quarter point does not (measured along a parameter sweep,
+        :mod:`railride.pipeline.p95_over_values`). None: one check per interval [-].
 
     Returns
     -------
@@ -253,7 +258,8 @@ def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
         raise validation.error("first", np.shape(first), f"a boolean mask of shape "
                                f"{proxy.shape} holding the first and last x of each series")
     # per series: the open intervals (index pairs) whose midpoint is still to be checked
-    open_intervals = [list(itertools.pairwise(np.flatnonzero(first[:, j])))
+    # (a, b, confirming): confirming once the interval that held them passed its check
+    open_intervals = [[(a, b, False) for a, b in itertools.pairwise(np.flatnonzero(first[:, j]))]
                       for j in range(n_points)]
     pairs_j, pairs_i = np.nonzero(np.asarray(first, dtype=bool).T)
     values = exact_at(pairs_i, pairs_j)
@@ -261,10 +267,11 @@ def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
     ratio[pairs_i, pairs_j] = _ratio(values, proxy[pairs_i, pairs_j])
     exact[pairs_i, pairs_j] = True
     while True:
-        todo = [[(a, b) for a, b in intervals if b - a > 1] for intervals in open_intervals]
+        todo = [[t for t in intervals if t[1] - t[0] > 1] for intervals in open_intervals]
         if not any(todo):
             break
-        mid_i = np.array([(a + b) // 2 for intervals in todo for a, b in intervals], dtype=int)
+        mid_i = np.array([(a + b) // 2 for intervals in todo for a, b, _ in intervals],
+                         dtype=int)
         mid_j = np.array([j for j, intervals in enumerate(todo) for _ in intervals], dtype=int)
         # held-out prediction from the nodes known before this round
         predicted = _splines_at(v, ratio, exact, mid_j, mid_i)
@@ -278,13 +285,15 @@ def corrected_proxy(x: np.ndarray, proxy: np.ndarray, exact_at: ExactAt, *,
         k = 0
         for j, intervals in enumerate(todo):
             refined = []
-            for a, b in intervals:
+            for a, b, confirming in intervals:
                 m, e = (a + b) // 2, float(error[k])
                 k += 1
                 if e > rtol:
-                    refined += [(a, m), (m, b)]
-                else:
-                    estimate[j] = max(estimate[j], e)
+                    refined += [(a, m, False), (m, b, False)]
+                    continue
+                estimate[j] = max(estimate[j], e)
+                if confirm_wider_than is not None and not confirming and b - a > confirm_wider_than:
+                    refined += [(a, m, True), (m, b, True)]
             open_intervals[j] = refined
     every_i = np.repeat(np.arange(v.size), n_points)
     every_j = np.tile(np.arange(n_points), v.size)

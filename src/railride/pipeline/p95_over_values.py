@@ -45,12 +45,17 @@ from railride.pipeline.ride import RideComfort, _RidePass, ride_comfort
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
-__all__ = ["BLOCK_ELEMENTS", "INITIAL_VALUE_NODES", "MAX_SPEEDS", "MIN_VALUES",
-           "MOVES_WHEELSETS", "block_size", "first_value_nodes", "shares_over_values",
+__all__ = ["BLOCK_ELEMENTS", "CONFIRM_WIDER_THAN", "INITIAL_VALUE_NODES", "MAX_SPEEDS",
+           "MIN_VALUES", "MOVES_WHEELSETS", "block_size", "first_value_nodes", "shares_over_values",
            "sweep_block"]
 
 INITIAL_VALUE_NODES = 5
 """Values sampled exactly before the first held-out check, per (speed, point) [-]."""
+
+CONFIRM_WIDER_THAN = 8
+"""An interval of more values than this passes only when its halves pass too [-]: one
+check per interval left 1.25e-3 over 100 values of the bending stiffness (2-8 GN m²) × 100
+speeds, over the 1e-3 of issue 11; two levels above 8 values 4.2e-4 (measured)."""
 
 MIN_VALUES = 2 * INITIAL_VALUE_NODES
 """Fewer distinct values than this: each value on its own (sampling would save little) [-]."""
@@ -128,8 +133,9 @@ def first_value_nodes(vehicles: Sequence[Vehicle], speeds_m_s: np.ndarray,
     Returns
     -------
     first, planned : numpy.ndarray
-        Boolean (n_values, n_speeds): the first nodes, and those with the first held-out
-        midpoints (the values every point samples at that speed) [-].
+        Boolean (n_values, n_speeds): the first nodes, and those with the values every
+        point samples at that speed whatever the checks give (the first midpoints, and
+        the quarter points of the intervals wider than :data:`CONFIRM_WIDER_THAN`) [-].
     """
     from railride.model.modal import modal_analysis
 
@@ -150,9 +156,13 @@ def first_value_nodes(vehicles: Sequence[Vehicle], speeds_m_s: np.ndarray,
         x = np.concatenate([[0.0], np.cumsum(np.nan_to_num(periods, posinf=10.0 * step))])
         start = p95_over_speed.first_nodes(x, INITIAL_VALUE_NODES, step)
         first[start, s] = True
-        mids = [(a + b) // 2 for a, b in itertools.pairwise(start) if b - a > 1]
         planned[start, s] = True
-        planned[np.asarray(mids, dtype=int), s] = True
+        for a, b in itertools.pairwise(start):
+            # the midpoint; and the quarter points of an interval that must be confirmed
+            # (CONFIRM_WIDER_THAN: needed whether the midpoint passes or not)
+            m = (a + b) // 2
+            wide = b - a > CONFIRM_WIDER_THAN
+            planned[[m, (a + m) // 2, (m + b) // 2] if wide else [m], s] = True
     return first, planned
 
 
@@ -210,7 +220,8 @@ def sweep_block(vehicles: Sequence[Vehicle], values: np.ndarray, speeds_m_s: np.
             return out
 
         corrected = p95_over_speed.corrected_proxy(
-            unique, proxy, exact_at, first=np.repeat(first, n_points, axis=1))
+            unique, proxy, exact_at, first=np.repeat(first, n_points, axis=1),
+            confirm_wider_than=CONFIRM_WIDER_THAN)
         for k in range(unique.size):
             p95[k][m.name] = corrected.values[k].reshape(n_speeds, n_points)
     results = [run.result(p95[k]) for k, run in enumerate(passes)]
