@@ -26,12 +26,14 @@ from numpy.typing import ArrayLike
 from railride import validation
 from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency.geometric_filter import check_speed
-from railride.frequency.response import CarbodyResponse
+from railride.frequency.response import CarbodyResponse, PointResponse
 from railride.io.files import write_csv
+from railride.model.assembly import VehicleModel
 from railride.track.spectra import TrackSpectrum, spatial_to_temporal_psd
 
 __all__ = ["INFINITE_AT_0_HZ", "ResponseSpectra", "acceleration_psd", "one_sided_per_hz",
-           "reference_points", "track_temporal_psd", "track_wavenumber_warning"]
+           "point_acceleration_psd", "reference_abscissae", "reference_points",
+           "track_temporal_psd", "track_wavenumber_warning"]
 
 
 INFINITE_AT_0_HZ: tuple[str, ...] = ("track_psd_m2_per_hz",)
@@ -180,8 +182,14 @@ class ResponseSpectra:
 def reference_points(response: CarbodyResponse, x_m: ArrayLike = ()
                      ) -> tuple[np.ndarray, tuple[str, ...]]:
     """Abscissae and names of the centre, the two bogie points and any extra ``x_m`` [m]."""
-    length = response.model.vehicle.carbody.length
-    l1, l2 = response.model.bogie_abscissae
+    return reference_abscissae(response.model, x_m)
+
+
+def reference_abscissae(model: VehicleModel, x_m: ArrayLike = ()
+                        ) -> tuple[np.ndarray, tuple[str, ...]]:
+    """Abscissae [m] and names of the centre, the two bogie points and any extra ``x_m``."""
+    length = model.vehicle.carbody.length
+    l1, l2 = model.bogie_abscissae
     extra = np.atleast_1d(np.asarray(x_m, dtype=float))
     x = np.concatenate([[length / 2, l1, l2], extra])
     names = ("centre", "bogie1", "bogie2", *(f"x{v:g}" for v in extra))
@@ -225,6 +233,58 @@ def acceleration_psd(response: CarbodyResponse, track: TrackSpectrum,
     return ResponseSpectra(frequency_hz=f, speed_m_s=response.speed_m_s, x_m=x,
                            point_names=names, track_psd_m2_hz=g,
                            displacement_psd_m2_hz=disp, acceleration_psd_m2_s4_hz=acc)
+
+
+def point_acceleration_psd(points: PointResponse, track: TrackSpectrum,
+                           speed_m_s: ArrayLike) -> np.ndarray:
+    """Acceleration PSD ω⁴·|Hc(x)|²·Gᶠ(f) at fixed points, frequency-major (eq 67 of [1]).
+
+    The numbers of :func:`acceleration_psd` (to rounding: |Hc|² is formed as
+    (Re Hc)² + (Im Hc)² and ω⁴·Gᶠ before the product) without its complex temporaries,
+    for the pipeline's quadrature, which integrates over the leading axis.
+
+    Parameters
+    ----------
+    points : PointResponse
+        The response at the points (:meth:`railride.frequency.response.PartialResponse.points`).
+    track : TrackSpectrum
+        The track irregularity spectrum.
+    speed_m_s : float or array_like
+        Speed(s) [m s⁻¹].
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided acceleration PSD, shape (nf, npts, n_speeds) [(m s⁻²)² Hz⁻¹]. A speed's
+        values do not depend on the other speeds asked for.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`acceleration_psd`: a non-finite track PSD at f > 0 or acceleration PSD.
+    """
+    v = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
+    f = points.frequency_hz
+    omega = 2 * np.pi * f
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)  # as in track_temporal_psd
+        with np.errstate(divide="ignore"):
+            g = one_sided_per_hz(spatial_to_temporal_psd(
+                track.spatial_psd(omega[:, None] / v), v))      # Gᶠ (eq 64), (nf, n)
+    omega4 = omega**4
+    with np.errstate(invalid="ignore"):
+        scale = np.where(omega4[:, None] > 0, omega4[:, None] * g, 0.0)  # ω⁴G → 0 at ω = 0
+    acc = points.squared_magnitude(v)
+    acc *= scale[:, None, :]
+    if f[0] == 0:
+        acc[0] = 0.0  # eq 67 at ω = 0, whatever |Hc|² is there
+    # one sum finds any NaN or infinity (all terms are >= 0); only then look for where
+    if not (np.isfinite(np.sum(scale)) and np.isfinite(np.sum(acc))):
+        x_ref, names = reference_abscissae(points.model, points.x_m[3:])
+        if not np.array_equal(x_ref, points.x_m):
+            names = tuple(f"x{x:g}" for x in points.x_m)
+        _check_finite(f, v, g.T, acc.transpose(1, 2, 0), names)
+    return acc
 
 
 def _check_finite(f: np.ndarray, speed_m_s: np.ndarray, g: np.ndarray, acc: np.ndarray,

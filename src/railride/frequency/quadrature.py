@@ -24,7 +24,8 @@ import numpy as np
 from railride.errors import ParameterError
 
 __all__ = [
-    "Integrand", "Hook", "BandIntegrals", "grid", "simpson_with_error", "integrate_band",
+    "Integrand", "Hook", "Weights", "BandIntegrals", "grid", "simpson_with_error",
+    "weighted_simpson_with_error", "integrate_band",
 ]
 
 Integrand = Callable[[int, np.ndarray, np.ndarray], np.ndarray]
@@ -32,6 +33,9 @@ Integrand = Callable[[int, np.ndarray, np.ndarray], np.ndarray]
 
 Hook = Callable[[np.ndarray, np.ndarray, np.ndarray], None]
 """``hook(cases, frequency_hz, y)`` called with the converged cases' integrands."""
+
+Weights = Callable[[int], np.ndarray]
+"""``weights(level) -> array (n_weights, nf)`` on the whole grid of that level."""
 
 
 @dataclass(frozen=True)
@@ -95,6 +99,49 @@ def simpson_with_error(y: np.ndarray, frequency_hz: np.ndarray) -> tuple[np.ndar
     return s_h, rel
 
 
+def weighted_simpson_with_error(base: np.ndarray, weights: np.ndarray,
+                                frequency_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`simpson_with_error` of y[c, w·nb + b, n] = weights[w, n]·base[n, b, c].
+
+    The products are not formed: S_h and S_2h of every (weight, b, case) are one matrix
+    product of ``base`` with the weights times the Simpson weights on h and on 2h (zero at
+    the odd points).
+
+    Parameters
+    ----------
+    base : numpy.ndarray
+        Shape (nf, nb, n_cases), nf = 2ᵏ + 1, k >= 2 [integrand unit / weight unit].
+    weights : numpy.ndarray
+        Shape (n_weights, nf) [weight unit].
+    frequency_hz : numpy.ndarray
+        Uniform grid [Hz].
+
+    Returns
+    -------
+    value, rel_error : numpy.ndarray
+        S_h and |S_h − S_2h|/|S_h| (0 where S_h = 0), shape (n_cases, n_weights·nb),
+        weight-major.
+    """
+    nf, nb, n_cases = base.shape
+    nw = weights.shape[0]
+    coarse = np.zeros(nf)
+    coarse[::2] = _simpson_weights(frequency_hz[::2])
+    both = np.concatenate([weights * _simpson_weights(frequency_hz), weights * coarse])
+    sums = base.reshape(nf, nb * n_cases).T @ both.T          # (nb·cases, 2·nw)
+    sums = sums.reshape(nb, n_cases, 2, nw).transpose(2, 1, 3, 0).reshape(2, n_cases, nw * nb)
+    s_h, s_2h = sums
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = np.where(s_h != 0, np.abs(s_h - s_2h) / np.abs(s_h), 0.0)
+    return s_h, rel
+
+
+def _weighted_values(base: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """y[c, w·nb + b, n] = weights[w, n]·base[n, b, c], shape (n_cases, n_weights·nb, nf)."""
+    nf, nb, n_cases = base.shape
+    y = weights[None, :, None, :] * base.transpose(2, 1, 0)[:, None]
+    return y.reshape(n_cases, weights.shape[0] * nb, nf)
+
+
 def _non_finite_message(y: np.ndarray, frequency_hz: np.ndarray, cases: np.ndarray) -> str:
     """Name the first case, quantity and frequency where the integrand is NaN or infinite."""
     case, quantity, k = (int(i[0]) for i in np.nonzero(~np.isfinite(y)))
@@ -108,14 +155,16 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
                    max_elements: int = 6_000_000, on_converged: Hook | None = None,
                    on_progress: Callable[[int], object] | None = None,
                    midpoints: Integrand | None = None,
-                   max_kept: int | None = None) -> BandIntegrals:
+                   max_kept: int | None = None, weights: Weights | None = None
+                   ) -> BandIntegrals:
     """Integrate many cases over a band, refining each case's grid until ``rtol``.
 
     Parameters
     ----------
     integrand : callable
         ``integrand(level, frequency_hz, cases)`` returning the integrands of the given
-        cases on the grid of that level, shape (len(cases), n_quantities, nf).
+        cases on the grid of that level, shape (len(cases), n_quantities, nf); with
+        ``weights``, their common factor ``base`` instead, shape (nf, nb, len(cases)).
     initial_level : numpy.ndarray
         Starting level per case (n_cases,), >= 2 [-].
     band_hz : (float, float)
@@ -140,6 +189,12 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
     max_kept : int, optional
         Bound on len(kept cases)·nf of the coarser values kept for ``midpoints``;
         ``max_elements`` when omitted, 0 keeps none [-].
+    weights : callable, optional
+        ``weights(level)``, shape (n_weights, nf) on the whole grid of ``level``: the
+        integrands are then the products y[c, w·nb + b, n] = weights[w, n]·base[n, b, c]
+        (n_quantities = n_weights·nb, weight-major), integrated without forming them
+        (:func:`weighted_simpson_with_error`) and formed only for ``on_converged``; the
+        coarser values kept for ``midpoints`` are those of ``base``.
 
     Returns
     -------
@@ -172,44 +227,47 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
         current = int(level[pending].min())
         batch = pending[level[pending] == current]
         f = grid(band_hz, current)
+        layout: _Plain | _Weighted = (_Plain() if weights is None
+                                      else _Weighted(weights(current)))
         chunk = max(1, max_elements // f.size)
         for start in range(0, batch.size, chunk):
             cases = batch[start:start + chunk]
             held = np.array([int(c) in kept for c in cases], dtype=bool)
+            if layout.held_first and np.any(held) and not np.all(held):
+                # the kept cases first, so that the merge is by slices (the values do not
+                # depend on the order in which the cases are asked for)
+                cases = np.concatenate([cases[held], cases[~held]])
+                held = np.sort(held)[::-1]
             if np.any(held):
                 assert midpoints is not None
-                coarse = np.stack([kept.pop(int(c)) for c in cases[held]])
-                kept_points -= coarse.shape[0] * coarse.shape[-1]
-                fine = midpoints(current, f[1::2], cases[held])
-                y = np.empty((cases.size, coarse.shape[1], f.size))
-                y[held, :, ::2], y[held, :, 1::2] = coarse, fine
-                if not np.all(held):
-                    y[~held] = integrand(current, f, cases[~held])
+                coarse = layout.stack([kept.pop(int(c)) for c in cases[held]])
+                kept_points -= int(held.sum()) * ((f.size - 1) // 2 + 1)
+                y = layout.assemble(coarse, midpoints(current, f[1::2], cases[held]), held,
+                                    None if np.all(held) else integrand(current, f,
+                                                                         cases[~held]))
             else:
                 y = integrand(current, f, cases)
-            if not np.all(np.isfinite(y)):
-                raise ParameterError(_non_finite_message(y, f, cases))
-            s_h, rel = simpson_with_error(y, f)
+            s_h, rel = layout.simpson(y, f, cases)
             if not np.all(np.isfinite(s_h)):
                 raise ParameterError(f"band integral over {band_hz[0]:g}-{band_hz[1]:g} Hz "
                                      "overflowed: expected a finite value (an extreme vehicle)")
             worst = rel.max(axis=1)
             done = (worst <= rtol) | (current >= max_level)
             if values is None:
-                values = np.full((n, y.shape[1]), np.nan)
+                values = np.full((n, s_h.shape[1]), np.nan)
             finished = cases[done]
             values[finished] = s_h[done]
             rel_error[finished] = worst[done]
             n_points[finished] = f.size
             finished_mask[finished] = True
             if on_converged is not None and finished.size:
-                on_converged(finished, f, y[done])
+                on_converged(finished, f, layout.values(y, done))
             level[cases[~done]] += 1
             if midpoints is not None:
                 for k in np.flatnonzero(~done):
                     if kept_points + f.size > kept_bound:
                         break
-                    kept[int(cases[k])] = y[k].copy()
+                    kept[int(cases[k])] = layout.case(y, int(k))
                     kept_points += f.size
             if on_progress is not None:
                 on_progress(int(done.sum()))
@@ -217,3 +275,77 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
     assert values is not None
     return BandIntegrals(values=values, rel_error=rel_error, n_points=n_points,
                          converged=rel_error <= rtol)
+
+
+class _Plain:
+    """The integrands themselves, (cases, n_quantities, nf)."""
+
+    held_first = False
+
+    @staticmethod
+    def stack(items: list[np.ndarray]) -> np.ndarray:
+        return np.stack(items)
+
+    @staticmethod
+    def assemble(coarse: np.ndarray, fine: np.ndarray, held: np.ndarray,
+                 rest: np.ndarray | None) -> np.ndarray:
+        y = np.empty((held.size, coarse.shape[1], coarse.shape[-1] + fine.shape[-1]))
+        y[held, :, ::2], y[held, :, 1::2] = coarse, fine
+        if rest is not None:
+            y[~held] = rest
+        return y
+
+    @staticmethod
+    def simpson(y: np.ndarray, f: np.ndarray, cases: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        if not np.all(np.isfinite(y)):
+            raise ParameterError(_non_finite_message(y, f, cases))
+        return simpson_with_error(y, f)
+
+    @staticmethod
+    def values(y: np.ndarray, done: np.ndarray) -> np.ndarray:
+        return y[done]
+
+    @staticmethod
+    def case(y: np.ndarray, k: int) -> np.ndarray:
+        return y[k].copy()
+
+
+class _Weighted:
+    """The common factor ``base`` of weighted integrands, (nf, nb, cases)."""
+
+    held_first = True
+
+    def __init__(self, weights: np.ndarray) -> None:
+        self.weights = weights  # (n_weights, nf) on the level's grid
+
+    @staticmethod
+    def stack(items: list[np.ndarray]) -> np.ndarray:
+        return np.stack(items, axis=-1)
+
+    @staticmethod
+    def assemble(coarse: np.ndarray, fine: np.ndarray, held: np.ndarray,
+                 rest: np.ndarray | None) -> np.ndarray:
+        # the held cases come first (held_first)
+        base = np.empty((coarse.shape[0] + fine.shape[0], coarse.shape[1], held.size))
+        n_held = coarse.shape[-1]
+        base[::2, :, :n_held], base[1::2, :, :n_held] = coarse, fine
+        if rest is not None:
+            base[:, :, n_held:] = rest
+        return base
+
+    def simpson(self, base: np.ndarray, f: np.ndarray, cases: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        s_h, rel = weighted_simpson_with_error(base, self.weights, f)
+        if not np.all(np.isfinite(s_h)):  # a NaN or infinity anywhere shows in a sum
+            y = _weighted_values(base, self.weights)
+            if not np.all(np.isfinite(y)):
+                raise ParameterError(_non_finite_message(y, f, cases))
+        return s_h, rel
+
+    def values(self, base: np.ndarray, done: np.ndarray) -> np.ndarray:
+        return _weighted_values(base[:, :, done], self.weights)
+
+    @staticmethod
+    def case(base: np.ndarray, k: int) -> np.ndarray:
+        return base[:, :, k].copy()

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -38,16 +39,41 @@ from railride.model.solve import solve_over_frequency
 from railride.model.vehicle import Vehicle
 
 __all__ = [
-    "ReferencePartials", "PartialResponse", "CarbodyResponse", "partial_response",
-    "carbody_response",
+    "ReferencePartials", "PartialResponse", "CarbodyResponse", "PointResponse",
+    "partial_response", "carbody_response",
 ]
 
 
 _FILTER_CACHE_BYTES = 8 * 2**20
 """Memory kept by :func:`_filter_factors` for reuse [bytes]."""
-_filter_cache: OrderedDict[tuple[bytes, bytes, float, float], tuple[np.ndarray, ...]] = (
-    OrderedDict())
+_filter_cache: OrderedDict[tuple[bytes, bytes, float, float, str],
+                           tuple[np.ndarray, ...]] = OrderedDict()
 _filter_cache_lock = threading.Lock()
+
+
+def _cached(key: tuple[bytes, bytes, float, float, str], size: int,
+            compute: Callable[[], tuple[np.ndarray, ...]]) -> tuple[np.ndarray, ...]:
+    """``compute()``, or its earlier result under ``key`` (least recently used out first).
+
+    Up to :data:`_FILTER_CACHE_BYTES` are kept; a result of more than a quarter of it
+    (``size`` bytes) is not. The arrays returned are read-only.
+    """
+    if size > _FILTER_CACHE_BYTES // 4:
+        return compute()
+    with _filter_cache_lock:
+        hit = _filter_cache.get(key)
+        if hit is not None:
+            _filter_cache.move_to_end(key)
+            return hit
+    factors = compute()
+    for a in factors:
+        a.flags.writeable = False
+    with _filter_cache_lock:
+        _filter_cache[key] = factors
+        while sum(sum(a.nbytes for a in v) for v in _filter_cache.values()) > (
+                _FILTER_CACHE_BYTES):
+            _filter_cache.popitem(last=False)
+    return factors
 
 
 def _filter_factors(frequency_hz: np.ndarray, speed_m_s: np.ndarray, bogie_semi_spacing: float,
@@ -63,31 +89,64 @@ def _filter_factors(frequency_hz: np.ndarray, speed_m_s: np.ndarray, bogie_semi_
     """
     speed = np.asarray(speed_m_s, dtype=float)
     f = np.asarray(frequency_hz, dtype=float)
-    size = 4 * 8 * speed.size * f.size
-    if size > _FILTER_CACHE_BYTES // 4:
-        return filter_factors(f, speed, bogie_semi_spacing, semi_wheelbase)
     key = (f.tobytes(), speed.tobytes() + repr(speed.shape).encode(),
-           float(bogie_semi_spacing), float(semi_wheelbase))
-    with _filter_cache_lock:
-        hit = _filter_cache.get(key)
-        if hit is not None:
-            _filter_cache.move_to_end(key)
-            return hit
-    factors = filter_factors(f, speed, bogie_semi_spacing, semi_wheelbase)
-    for a in factors:
-        a.flags.writeable = False
-    with _filter_cache_lock:
-        _filter_cache[key] = factors
-        while sum(4 * v[0].nbytes for v in _filter_cache.values()) > _FILTER_CACHE_BYTES:
-            _filter_cache.popitem(last=False)
-    return factors
+           float(bogie_semi_spacing), float(semi_wheelbase), "speed-major")
+    return _cached(key, 4 * 8 * speed.size * f.size,
+                   lambda: filter_factors(f, speed, bogie_semi_spacing, semi_wheelbase))
+
+
+def _filter_factors_by_frequency(frequency_hz: np.ndarray, speed_m_s: np.ndarray,
+                                 bogie_semi_spacing: float, semi_wheelbase: float
+                                 ) -> np.ndarray:
+    """The factors (cc, ss, sc, cs) of eqs 32–33, frequency-major: shape (nf, 4, n_speeds) [-].
+
+    The numbers of :func:`~railride.frequency.geometric_filter.filter_factors` (the same
+    operations on the same ω/V), laid out for :meth:`PointResponse.squared_magnitude`;
+    reused when repeated like :func:`_filter_factors`.
+    """
+    f, speed = frequency_hz, speed_m_s
+
+    def compute() -> tuple[np.ndarray, ...]:
+        per_metre = 2 * np.pi * f[:, None] / speed  # ω/V [rad/m], (nf, n_speeds)
+        a = per_metre * bogie_semi_spacing
+        b = per_metre * semi_wheelbase
+        ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+        out = np.empty((f.size, 4, speed.size))
+        np.multiply(ca, cb, out=out[:, 0])
+        np.multiply(sa, sb, out=out[:, 1])
+        np.multiply(sa, cb, out=out[:, 2])
+        np.multiply(ca, sb, out=out[:, 3])
+        return (out,)
+
+    key = (f.tobytes(), speed.tobytes(), float(bogie_semi_spacing), float(semi_wheelbase),
+           "frequency-major")
+    return _cached(key, 4 * 8 * speed.size * f.size, compute)[0]
+
+
+def _check_abscissae(model: VehicleModel, x_m: ArrayLike) -> np.ndarray:
+    """The abscissae ``x_m`` as floats, if each is between 0 and the carbody length [m]."""
+    length = model.vehicle.carbody.length
+    x = np.asarray(x_m, dtype=float)
+    bad = ~np.isfinite(x) | (x < 0) | (x > length)
+    if np.any(bad):
+        raise ParameterError(
+            f"x = {describe(x[bad].ravel()[0].item())} m: expected an abscissa between 0 "
+            f"(rear end) and the carbody length {length} m"
+        )
+    return x
 
 
 def _solve_subsystem(system: Subsystem, omega: np.ndarray) -> np.ndarray:
     """Hp = [−ω²M + iωC + K]⁻¹ [iωP + R] for every ω at once (eq 40), shape (nf, n, 2)."""
     w = omega[:, None, None]
-    impedance = -(w**2) * system.mass + 1j * w * system.damping + system.stiffness
-    forcing = 1j * w * system.input_damping + system.input_stiffness
+    # the real and imaginary parts written directly: the numbers of
+    # −ω²M + iωC + K and iωP + R without complex temporaries
+    impedance = np.empty((omega.size, *system.mass.shape), dtype=complex)
+    impedance.real = system.stiffness - (w**2) * system.mass
+    impedance.imag = w * system.damping
+    forcing = np.empty((omega.size, *system.input_stiffness.shape), dtype=complex)
+    forcing.real = system.input_stiffness
+    forcing.imag = w * system.input_damping
     return solve_over_frequency(impedance, forcing, omega, f"{system.symmetry} system")
 
 
@@ -209,6 +268,34 @@ class PartialResponse:
         return CarbodyResponse(model=self.model, frequency_hz=self.frequency_hz,
                                speed_m_s=speed, coordinates=coordinates)
 
+    def points(self, x_m: ArrayLike) -> PointResponse:
+        """Hc at abscissae ``x_m`` [m] as speed-independent factors of the filter (eq 46).
+
+        The work of :meth:`carbody` and :meth:`CarbodyResponse.at` that does not depend
+        on speed, done once: see :class:`PointResponse`. ``x_m``: 0 ≤ x ≤ L.
+        """
+        x = np.atleast_1d(_check_abscissae(self.model, x_m)).ravel()
+        coefficients = self.model.carbody_shapes(x)  # (npts, 2 + N)
+        size = coefficients.shape[-1]
+        parity = np.array(self.model.row_symmetry)
+        # Σᵣ cᵣ·Hpᵣ over the rows excited by η⁺ (resp. η⁻), as real products on the (re, im)
+        # pairs, one small product per frequency: a frequency's factors do not depend on
+        # the grid they are computed on (the nested grids reuse coarse values)
+        plus = np.matmul(coefficients * (parity >= 0),
+                         np.ascontiguousarray(self.sym[:, :size]).view(float))
+        minus = np.matmul(coefficients * (parity <= 0),
+                          np.ascontiguousarray(self.anti[:, :size]).view(float))
+        npts = x.size
+        # columns (Re, Im) of Σ c·Hp₁, Σ c·Hp₂; F_cc = Σ c·Hp₁⁺, F_ss = −Σ c·Hp₂⁺,
+        # F_sc = i·Σ c·Hp₁⁻, F_cs = i·Σ c·Hp₂⁻ (eqs 30-33, 42-46)
+        factors = np.empty((self.frequency_hz.size, 2, npts, 4))
+        factors[:, 0, :, 0], factors[:, 1, :, 0] = plus[..., 0], plus[..., 1]
+        factors[:, 0, :, 1], factors[:, 1, :, 1] = -plus[..., 2], -plus[..., 3]
+        factors[:, 0, :, 2], factors[:, 1, :, 2] = -minus[..., 1], minus[..., 0]
+        factors[:, 0, :, 3], factors[:, 1, :, 3] = -minus[..., 3], minus[..., 2]
+        return PointResponse(model=self.model, frequency_hz=self.frequency_hz, x_m=x,
+                             factors=factors.reshape(self.frequency_hz.size, 2 * npts, 4))
+
 
 @dataclass(frozen=True)
 class CarbodyResponse:
@@ -279,14 +366,7 @@ class CarbodyResponse:
         numpy.ndarray
             Complex, dimensionless; shape ``x.shape + speed.shape + (nf,)``.
         """
-        length = self.model.vehicle.carbody.length
-        x = np.asarray(x_m, dtype=float)
-        bad = ~np.isfinite(x) | (x < 0) | (x > length)
-        if np.any(bad):
-            raise ParameterError(
-                f"x = {describe(x[bad].ravel()[0].item())} m: expected an abscissa between 0 "
-                f"(rear end) and the carbody length {length} m"
-            )
+        x = _check_abscissae(self.model, x_m)
         coefficients = self.model.carbody_shapes(x)
         size = coefficients.shape[-1]
         if x.ndim == 0:
@@ -374,6 +454,67 @@ class CarbodyResponse:
         return table
 
 
+@dataclass(frozen=True)
+class PointResponse:
+    """Hc(x) at a few points as real, speed-independent factors of the filter (eqs 42–46).
+
+    By eq 46, Hc(x) = Σᵣ cᵣ(x)·qᵣ with cᵣ = (1, x − L/2, X₂(x), …), and by eqs 30–33 and
+    42–45 each carbody coordinate qᵣ is linear in the four real filter factors
+    φ = (cc, ss, sc, cs) (:func:`~railride.frequency.geometric_filter.filter_factors`).
+    Hence Hc(x) = F_cc·cc + F_ss·ss + F_sc·sc + F_cs·cs with, over the rows r excited by
+    η⁺ and by η⁻ respectively, F_cc = Σ cᵣ·Hpᵣ₁⁺, F_ss = −Σ cᵣ·Hpᵣ₂⁺, F_sc = i·Σ cᵣ·Hpᵣ₁⁻,
+    F_cs = i·Σ cᵣ·Hpᵣ₂⁻: the same sums as :meth:`PartialResponse.carbody` followed by
+    :meth:`CarbodyResponse.at`, in another order, so that a speed costs one small real
+    product per frequency and no complex temporary.
+
+    Attributes
+    ----------
+    model : VehicleModel
+        The assembled model.
+    frequency_hz : numpy.ndarray
+        Frequency grid [Hz], shape (nf,).
+    x_m : numpy.ndarray
+        Abscissae of the points from the rear end [m], shape (npts,).
+    factors : numpy.ndarray
+        Real, shape (nf, 2·npts, 4): rows Re F(x₀), …, Re F(x_last), then Im F(x₀), …;
+        columns the factors of cc, ss, sc, cs [-] (per unit irregularity amplitude).
+    """
+
+    model: VehicleModel
+    frequency_hz: np.ndarray
+    x_m: np.ndarray
+    factors: np.ndarray
+
+    def subgrid(self, index: slice) -> PointResponse:
+        """The same points on ``frequency_hz[index]`` (a view, no computation)."""
+        return PointResponse(model=self.model, frequency_hz=self.frequency_hz[index],
+                             x_m=self.x_m, factors=self.factors[index])
+
+    def squared_magnitude(self, speed_m_s: ArrayLike) -> np.ndarray:
+        """|Hc(x)|² at speed(s) ``speed_m_s`` [m/s] as (Re Hc)² + (Im Hc)² (eqs 42–46).
+
+        Returns
+        -------
+        numpy.ndarray
+            Real, frequency-major, shape (nf, npts, n_speeds) [-] (m² per m² of
+            irregularity). A speed's values do not depend on the other speeds asked for.
+        """
+        vehicle = self.model.vehicle
+        speed = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
+        # one column more when a single speed is asked for: numpy multiplies a matrix by a
+        # single column with another BLAS routine (gemv), whose last digit may differ
+        wide = speed if speed.size > 1 else np.concatenate([speed, speed])
+        phi = _filter_factors_by_frequency(self.frequency_hz, wide,
+                                           vehicle.carbody.bogie_semi_spacing,
+                                           vehicle.bogie.semi_wheelbase)
+        parts = np.matmul(self.factors, phi)  # (nf, 2·npts, n): Re Hc, then Im Hc
+        np.square(parts, out=parts)
+        npts = self.x_m.size
+        out = parts[:, :npts, :speed.size]
+        out += parts[:, npts:, :speed.size]
+        return out
+
+
 Route = Literal["auto", "decoupled", "split", "coupled"]
 
 
@@ -381,8 +522,13 @@ def _expand(model: VehicleModel, hp: np.ndarray, hm: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray]:
     """Hp± of the ± systems written in the rows of q (exact: entries 0 and ±1)."""
     sym_basis, anti_basis = model.coupled.split_bases()
-    return (np.einsum("ia,fab->fib", sym_basis.expansion, hp),
-            np.einsum("ia,fab->fib", anti_basis.expansion, hm))
+
+    def expand(expansion: np.ndarray, h: np.ndarray) -> np.ndarray:
+        # a real product on the (re, im) pairs: one entry ±1 per row, the numbers exactly
+        pairs = np.ascontiguousarray(h).view(float)          # (nf, n, 2·columns)
+        return np.ascontiguousarray(np.matmul(expansion, pairs)).view(complex)
+
+    return expand(sym_basis.expansion, hp), expand(anti_basis.expansion, hm)
 
 
 def partial_response(vehicle: Vehicle | VehicleModel, frequency_hz: ArrayLike,

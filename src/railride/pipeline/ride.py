@@ -44,6 +44,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from threadpoolctl import threadpool_limits
 from tqdm.auto import tqdm
 
 from railride import validation
@@ -56,8 +57,12 @@ from railride.comfort.weighting import WeightingName, weighting_magnitude_square
 from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency import quadrature as integration
 from railride.frequency.geometric_filter import check_speed
-from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
-from railride.frequency.response import PartialResponse, partial_response
+from railride.frequency.psd import (
+    point_acceleration_psd,
+    reference_abscissae,
+    track_wavenumber_warning,
+)
+from railride.frequency.response import PartialResponse, PointResponse, partial_response
 from railride.io.files import write_csv
 from railride.model.assembly import VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
@@ -351,6 +356,7 @@ class _NestedGrid:
         self.model = model
         self.level = level
         self.partial = _solve(model, integration.grid(band, level))
+        self._points: tuple[int, np.ndarray, PointResponse] | None = None
 
     def at_level(self, level: int) -> PartialResponse:
         """Hp± on the grid of ``level`` (solving only the frequencies not seen before)."""
@@ -366,6 +372,18 @@ class _NestedGrid:
         p = self.partial
         return PartialResponse(model=self.model, frequency_hz=p.frequency_hz[::stride],
                                sym=p.sym[::stride], anti=p.anti[::stride])
+
+    def points_at_level(self, level: int, x_m: np.ndarray) -> PointResponse:
+        """Hc at abscissae ``x_m`` [m] on the grid of ``level``, as filter factors.
+
+        Formed once per refinement of the finest grid and shared by every coarser level (a
+        frequency's factors do not depend on the grid: :meth:`PartialResponse.points`).
+        """
+        self.at_level(level)
+        if (self._points is None or self._points[0] != self.level
+                or not np.array_equal(self._points[1], x_m)):
+            self._points = (self.level, x_m, self.partial.points(x_m))
+        return self._points[2].subgrid(slice(None, None, 2 ** (self.level - level)))
 
 
 def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
@@ -408,35 +426,27 @@ class _MeanSquares:
         """
         nw, npts = len(self.weights), self.npts
         level = np.minimum(_initial_level(self.band, speeds, self.spread_m), self.max_level)
+        x_all, names = reference_abscissae(self.grid.model, self.extra)
+        self.labels["x"], self.labels["names"] = x_all, names
 
-        def integrand_on(lvl: int, f: np.ndarray, cases: np.ndarray,
-                         odd: bool) -> np.ndarray:
-            # odd: only the odd points of the level's grid, f = grid(band, lvl)[1::2]
+        def weights(lvl: int) -> np.ndarray:
             if lvl not in self.weight_cache:
                 full = integration.grid(self.band, lvl)
                 self.weight_cache[lvl] = np.stack([
                     np.ones_like(full) if w is None else weighting_magnitude_squared(w, full)
                     for w in self.weights])
-            partial = self.grid.at_level(lvl)
-            weight = self.weight_cache[lvl]
-            if odd:
-                partial = PartialResponse(model=partial.model,
-                                          frequency_hz=partial.frequency_hz[1::2],
-                                          sym=partial.sym[1::2], anti=partial.anti[1::2])
-                weight = weight[:, 1::2]
-            spectra = acceleration_psd(partial.carbody(speeds[cases]), self.spectrum,
-                                       self.extra)
-            self.labels["x"], self.labels["names"] = spectra.x_m, spectra.point_names
-            acc = np.moveaxis(spectra.acceleration_psd_m2_s4_hz, 0, 1)  # (cases, npts, nf)
-            # quantities: (weighting, point) pairs, weighting-major
-            return (weight[None, :, None, :] * acc[:, None]).reshape(
-                cases.size, nw * npts, f.size)
+            return self.weight_cache[lvl]
 
-        def integrand(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
-            return integrand_on(lvl, f, cases, odd=False)
+        # the integrand |W|²·PSD is given as the acceleration PSD (eq 67), frequency-major
+        # (nf, npts, cases), and the weightings: the quadrature forms the products only for
+        # the hook
+        def integrand(lvl: int, _f: np.ndarray, cases: np.ndarray) -> np.ndarray:
+            return point_acceleration_psd(self.grid.points_at_level(lvl, x_all),
+                                          self.spectrum, speeds[cases])
 
-        def midpoints(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
-            return integrand_on(lvl, f, cases, odd=True)
+        def midpoints(lvl: int, _f: np.ndarray, cases: np.ndarray) -> np.ndarray:
+            points = self.grid.points_at_level(lvl, x_all).subgrid(slice(1, None, 2))
+            return point_acceleration_psd(points, self.spectrum, speeds[cases])
 
         def converged(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
             assert hook is not None
@@ -444,12 +454,15 @@ class _MeanSquares:
 
         # bounded memory: the integrand block (cases × quantities × nf) and the arrays
         # behind it stay within about _BLOCK_ELEMENTS doubles, whatever the number of speeds
-        return integration.integrate_band(
-            integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
-            max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
-            on_converged=converged if hook is not None else None, on_progress=on_progress,
-            midpoints=midpoints,
-            max_kept=0 if speeds.size > _SPECTRA_CACHE_MAX_SPEEDS else None)
+        # one BLAS thread: the products are small, and threads spin on the shared cores
+        with threadpool_limits(1, user_api="blas"):
+            return integration.integrate_band(
+                integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
+                max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
+                on_converged=converged if hook is not None else None,
+                on_progress=on_progress, midpoints=midpoints,
+                max_kept=0 if speeds.size > _SPECTRA_CACHE_MAX_SPEEDS else None,
+                weights=weights)
 
 
 def _content_top_hz(f: np.ndarray, psd: np.ndarray) -> float:
