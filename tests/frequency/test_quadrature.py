@@ -170,3 +170,66 @@ def test_midpoints_reuse_the_coarse_grid_with_the_same_numbers(max_elements):
         assert np.array_equal(c1, c2) and n1 == n2 and np.array_equal(y1, y2)
     assert asked["mid"] > 0
     assert asked["full"] + asked["mid"] < asked["plain"]
+
+
+@pytest.mark.parametrize("max_elements", [6_000_000, 700])
+def test_weighted_integrands_give_the_plain_results_without_forming_them(max_elements):
+    # ``weights``: the integrand is given as its common factor (nf, nb, cases) and the
+    # weights (nw, nf); the values, error estimates and grids must be those of the same
+    # products given whole (to the rounding of another summation order), the hook must
+    # see the very products, and the kept coarse values must serve as in the plain path
+    cases = [(1.0, 0.02), (1.0, 0.3), (8.0, 0.05), (0.9, 0.005), (3.0, 0.1)]
+    band = (0.0, 400.0)
+
+    def base(f, idx):  # (nf, 2, cases)
+        return np.stack([np.stack([np.abs(sdof(f, *cases[i])) ** 2, np.exp(-f / (i + 1))],
+                                  axis=1) for i in idx], axis=-1)
+
+    def weights(level):
+        f = grid(band, level)
+        return np.stack([np.ones_like(f), 1.0 / (1.0 + (f / 5.0) ** 2), np.cos(f) ** 2])
+
+    def plain(level, f, idx):
+        w = weights(level)
+        return (w[None, :, None, :] * base(f, idx).transpose(2, 1, 0)[:, None]).reshape(
+            len(idx), 6, f.size)
+
+    def factor(level, f, idx):  # noqa: ARG001 (the Integrand signature)
+        return base(f, idx)
+
+    seen: dict[str, list] = {"plain": [], "weighted": []}
+
+    def hook(key):
+        return lambda c, f, y: seen[key].append((c.copy(), f.size, y.copy()))
+
+    start = np.array([6, 6, 7, 5, 6])
+    ref = integrate_band(plain, start, band, rtol=1e-7, max_level=22, max_elements=max_elements,
+                         on_converged=hook("plain"))
+    out = integrate_band(factor, start, band, rtol=1e-7, max_level=22,
+                         max_elements=max_elements, on_converged=hook("weighted"),
+                         midpoints=factor, weights=weights)
+    assert np.array_equal(ref.n_points, out.n_points)
+    # both sum their n non-negative terms one after the other in different orders: each
+    # rounds by at most n·eps of the sum (Higham, Accuracy and Stability of Numerical
+    # Algorithms, 2nd ed., 2002, eq 4.4); the estimate, a difference of two such sums
+    # divided by one, by at most twice that
+    bound = ref.n_points * np.finfo(float).eps
+    assert np.all(np.abs(out.values - ref.values) <= bound[:, None] * ref.values)
+    assert np.all(np.abs(out.rel_error - ref.rel_error) <= 2 * bound)
+    by_case = {int(c): (n, y[k]) for c, n, y in seen["plain"] for k, c in enumerate(c)}
+    got = {int(c): (n, y[k]) for c, n, y in seen["weighted"] for k, c in enumerate(c)}
+    assert by_case.keys() == got.keys() == set(range(len(cases)))
+    for c, (n, y) in by_case.items():
+        assert got[c][0] == n and np.array_equal(got[c][1], y)
+
+
+def test_weighted_non_finite_integrand_raises_at_once():
+    def factor(level, f, idx):  # noqa: ARG001 (the Integrand signature)
+        b = np.ones((f.size, 1, idx.size))
+        b[f.size // 2] = np.nan
+        return b
+
+    with pytest.raises(ParameterError, match=r"^integrand = nan at 0\.5 Hz .*expected a "
+                                             r"finite value"):
+        integrate_band(factor, np.array([3, 3]), (0.0, 1.0), rtol=1e-6, max_level=10,
+                       weights=lambda level: np.ones((2, 2**level + 1)))

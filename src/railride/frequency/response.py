@@ -510,9 +510,7 @@ class PointResponse:
         parts = np.matmul(self.factors, phi)  # (nf, 2·npts, n): Re Hc, then Im Hc
         np.square(parts, out=parts)
         npts = self.x_m.size
-        out = parts[:, :npts, :speed.size]
-        out += parts[:, npts:, :speed.size]
-        return out
+        return np.add(parts[:, :npts, :speed.size], parts[:, npts:, :speed.size])
 
 
 Route = Literal["auto", "decoupled", "split", "coupled"]

@@ -35,6 +35,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -44,7 +45,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 from tqdm.auto import tqdm
 
 from railride import validation
@@ -399,6 +400,40 @@ def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
                 "all accuracy for this vehicle and speed")
 
 
+@functools.cache
+def _blas_controller() -> ThreadpoolController:
+    """The process's thread pools, inspected once (threadpoolctl's inspection costs ~1 ms)."""
+    return ThreadpoolController()
+
+
+_WEIGHTINGS_CACHED_UP_TO = 12
+"""Finest level whose weighting tables are kept across calls (a sweep's vehicles share them;
+at most 4097 points × 5 weightings × 8 bytes each) [-]."""
+
+
+@functools.lru_cache(maxsize=32)
+def _weightings_cached(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                       level: int) -> np.ndarray:
+    out = _weightings(weights, band, level)
+    out.flags.writeable = False
+    return out
+
+
+def _weightings(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                level: int) -> np.ndarray:
+    full = integration.grid(band, level)
+    return np.stack([np.ones_like(full) if w is None else weighting_magnitude_squared(w, full)
+                     for w in weights])
+
+
+def _weightings_on_grid(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                        level: int) -> np.ndarray:
+    """|W(f)|² of each weighting (ones for None) on the grid of ``level``, (nw, nf) [-]."""
+    if level <= _WEIGHTINGS_CACHED_UP_TO:
+        return _weightings_cached(weights, band, level)
+    return _weightings(weights, band, level)
+
+
 class _MeanSquares:
     """Weighted mean squares per (weighting, point) on each speed's converged grid.
 
@@ -431,10 +466,8 @@ class _MeanSquares:
 
         def weights(lvl: int) -> np.ndarray:
             if lvl not in self.weight_cache:
-                full = integration.grid(self.band, lvl)
-                self.weight_cache[lvl] = np.stack([
-                    np.ones_like(full) if w is None else weighting_magnitude_squared(w, full)
-                    for w in self.weights])
+                self.weight_cache[lvl] = _weightings_on_grid(tuple(self.weights), self.band,
+                                                             lvl)
             return self.weight_cache[lvl]
 
         # the integrand |W|²·PSD is given as the acceleration PSD (eq 67), frequency-major
@@ -455,7 +488,7 @@ class _MeanSquares:
         # bounded memory: the integrand block (cases × quantities × nf) and the arrays
         # behind it stay within about _BLOCK_ELEMENTS doubles, whatever the number of speeds
         # one BLAS thread: the products are small, and threads spin on the shared cores
-        with threadpool_limits(1, user_api="blas"):
+        with _blas_controller().limit(limits=1, user_api="blas"):
             return integration.integrate_band(
                 integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
                 max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
