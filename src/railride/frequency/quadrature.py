@@ -240,7 +240,7 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
                 held = np.sort(held)[::-1]
             if np.any(held):
                 assert midpoints is not None
-                coarse = layout.stack([kept.pop(int(c)) for c in cases[held]])
+                coarse = [kept.pop(int(c)) for c in cases[held]]
                 kept_points -= int(held.sum()) * ((f.size - 1) // 2 + 1)
                 y = layout.assemble(coarse, midpoints(current, f[1::2], cases[held]), held,
                                     None if np.all(held) else integrand(current, f,
@@ -264,11 +264,11 @@ def integrate_band(integrand: Integrand, initial_level: np.ndarray,
                 on_converged(finished, f, layout.values(y, done))
             level[cases[~done]] += 1
             if midpoints is not None:
-                for k in np.flatnonzero(~done):
-                    if kept_points + f.size > kept_bound:
-                        break
-                    kept[int(cases[k])] = layout.case(y, int(k))
-                    kept_points += f.size
+                room = max(0, (kept_bound - kept_points) // f.size)
+                keep = np.flatnonzero(~done)[:room]
+                kept.update(zip((int(c) for c in cases[keep]), layout.cases(y, keep),
+                                strict=True))
+                kept_points += keep.size * f.size
             if on_progress is not None:
                 on_progress(int(done.sum()))
         pending = pending[~finished_mask[pending]]
@@ -283,12 +283,9 @@ class _Plain:
     held_first = False
 
     @staticmethod
-    def stack(items: list[np.ndarray]) -> np.ndarray:
-        return np.stack(items)
-
-    @staticmethod
-    def assemble(coarse: np.ndarray, fine: np.ndarray, held: np.ndarray,
+    def assemble(items: list[np.ndarray], fine: np.ndarray, held: np.ndarray,
                  rest: np.ndarray | None) -> np.ndarray:
+        coarse = np.stack(items)
         y = np.empty((held.size, coarse.shape[1], coarse.shape[-1] + fine.shape[-1]))
         y[held, :, ::2], y[held, :, 1::2] = coarse, fine
         if rest is not None:
@@ -307,8 +304,8 @@ class _Plain:
         return y[done]
 
     @staticmethod
-    def case(y: np.ndarray, k: int) -> np.ndarray:
-        return y[k].copy()
+    def cases(y: np.ndarray, k: np.ndarray) -> list[np.ndarray]:
+        return [y[i].copy() for i in k]
 
 
 class _Weighted:
@@ -320,16 +317,13 @@ class _Weighted:
         self.weights = weights  # (n_weights, nf) on the level's grid
 
     @staticmethod
-    def stack(items: list[np.ndarray]) -> np.ndarray:
-        return np.stack(items, axis=-1)
-
-    @staticmethod
-    def assemble(coarse: np.ndarray, fine: np.ndarray, held: np.ndarray,
+    def assemble(items: list[np.ndarray], fine: np.ndarray, held: np.ndarray,
                  rest: np.ndarray | None) -> np.ndarray:
         # the held cases come first (held_first)
-        base = np.empty((coarse.shape[0] + fine.shape[0], coarse.shape[1], held.size))
-        n_held = coarse.shape[-1]
-        base[::2, :, :n_held], base[1::2, :, :n_held] = coarse, fine
+        n_held = len(items)
+        base = np.empty((items[0].shape[0] + fine.shape[0], items[0].shape[1], held.size))
+        np.stack(items, axis=-1, out=base[::2, :, :n_held])
+        base[1::2, :, :n_held] = fine
         if rest is not None:
             base[:, :, n_held:] = rest
         return base
@@ -347,5 +341,6 @@ class _Weighted:
         return _weighted_values(base[:, :, done], self.weights)
 
     @staticmethod
-    def case(base: np.ndarray, k: int) -> np.ndarray:
-        return base[:, :, k].copy()
+    def cases(base: np.ndarray, k: np.ndarray) -> list[np.ndarray]:
+        block = base[:, :, k]  # one copy of the kept cases, then a view per case
+        return [block[:, :, i] for i in range(k.size)]

@@ -351,13 +351,17 @@ def _solve(model: VehicleModel, frequency_hz: np.ndarray) -> PartialResponse:
 
 
 class _NestedGrid:
-    """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only."""
+    """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only.
+
+    Also Hc at the pipeline's points as filter factors (:meth:`points_at_level`), refined
+    the same way.
+    """
 
     def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
         self.model = model
         self.level = level
         self.partial = _solve(model, integration.grid(band, level))
-        self._points: tuple[int, np.ndarray, PointResponse] | None = None
+        self._points: PointResponse | None = None
 
     def at_level(self, level: int) -> PartialResponse:
         """Hp± on the grid of ``level`` (solving only the frequencies not seen before)."""
@@ -368,6 +372,13 @@ class _NestedGrid:
                 model=self.model, frequency_hz=_interleave(f, mid.frequency_hz),
                 sym=_interleave(self.partial.sym, mid.sym),
                 anti=_interleave(self.partial.anti, mid.anti))
+            if self._points is not None:
+                # a frequency's factors do not depend on the grid: the new points only
+                new = mid.points(self._points.x_m)
+                self._points = PointResponse(
+                    model=self.model, frequency_hz=self.partial.frequency_hz,
+                    x_m=self._points.x_m, factors=_interleave(self._points.factors,
+                                                              new.factors))
             self.level += 1
         stride = 2 ** (self.level - level)
         p = self.partial
@@ -377,14 +388,13 @@ class _NestedGrid:
     def points_at_level(self, level: int, x_m: np.ndarray) -> PointResponse:
         """Hc at abscissae ``x_m`` [m] on the grid of ``level``, as filter factors.
 
-        Formed once per refinement of the finest grid and shared by every coarser level (a
+        Formed once on the finest grid reached and shared by every coarser level (a
         frequency's factors do not depend on the grid: :meth:`PartialResponse.points`).
         """
+        if self._points is None or not np.array_equal(self._points.x_m, x_m):
+            self._points = self.partial.points(x_m)
         self.at_level(level)
-        if (self._points is None or self._points[0] != self.level
-                or not np.array_equal(self._points[1], x_m)):
-            self._points = (self.level, x_m, self.partial.points(x_m))
-        return self._points[2].subgrid(slice(None, None, 2 ** (self.level - level)))
+        return self._points.subgrid(slice(None, None, 2 ** (self.level - level)))
 
 
 def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
