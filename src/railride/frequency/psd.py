@@ -223,7 +223,9 @@ def acceleration_psd(response: CarbodyResponse, track: TrackSpectrum,
     x, names = reference_points(response, x_m)
     f = response.frequency_hz
     g = one_sided_per_hz(track_temporal_psd(track, f, response.speed_m_s))
-    h2 = np.abs(response.at(x)) ** 2
+    h = response.at(x)
+    h2 = np.square(h.real)
+    h2 += np.square(h.imag)  # |Hc|² in real arithmetic (no square root of abs)
     with np.errstate(invalid="ignore"):
         disp = h2 * g
     omega4 = (2 * np.pi * f) ** 4
