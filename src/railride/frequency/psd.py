@@ -276,7 +276,7 @@ def point_acceleration_psd(points: PointResponse, track: TrackSpectrum,
     omega4 = omega**4
     with np.errstate(invalid="ignore"):
         scale = np.where(omega4[:, None] > 0, omega4[:, None] * g, 0.0)  # ω⁴G → 0 at ω = 0
-    acc = points.squared_magnitude(v)
+    acc = points.squared_magnitude_checked(v)
     acc *= scale[:, None, :]
     if f[0] == 0:
         acc[0] = 0.0  # eq 67 at ω = 0, whatever |Hc|² is there

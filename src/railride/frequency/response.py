@@ -499,8 +499,13 @@ class PointResponse:
             Real, frequency-major, shape (nf, npts, n_speeds) [-] (m² per m² of
             irregularity). A speed's values do not depend on the other speeds asked for.
         """
+        return self.squared_magnitude_checked(
+            np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel())
+
+    def squared_magnitude_checked(self, speed_m_s: np.ndarray) -> np.ndarray:
+        """:meth:`squared_magnitude` of speeds already checked, a 1-D float array [m/s]."""
         vehicle = self.model.vehicle
-        speed = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
+        speed = speed_m_s
         # one column more when a single speed is asked for: numpy multiplies a matrix by a
         # single column with another BLAS routine (gemv), whose last digit may differ
         wide = speed if speed.size > 1 else np.concatenate([speed, speed])

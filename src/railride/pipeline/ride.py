@@ -360,7 +360,8 @@ class _NestedGrid:
     def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
         self.model = model
         self.level = level
-        self.partial = _solve(model, integration.grid(band, level))
+        with _blas_controller().limit(limits=1, user_api="blas"):  # as in _MeanSquares.run
+            self.partial = _solve(model, integration.grid(band, level))
         self._points: PointResponse | None = None
 
     def at_level(self, level: int) -> PartialResponse:
