@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike
 
 from railride import validation
 from railride.errors import AccuracyWarning, ParameterError
+from railride.frequency import response as _response
 from railride.frequency.geometric_filter import check_speed
 from railride.frequency.response import CarbodyResponse, PointResponse
 from railride.io.files import write_csv
@@ -267,26 +268,53 @@ def point_acceleration_psd(points: PointResponse, track: TrackSpectrum,
     """
     v = np.atleast_1d(check_speed(speed_m_s)).astype(float).ravel()
     f = points.frequency_hz
+    acc = points.squared_magnitude_checked(v)
+    acc *= _acceleration_scale(track, f, v)[:, None, :]
+    if f[0] == 0:
+        acc[0] = 0.0  # eq 67 at ω = 0, whatever |Hc|² is there
+    # one sum finds any NaN or infinity (all terms are >= 0); only then look for where
+    if not np.isfinite(np.sum(acc)):
+        x_ref, names = reference_abscissae(points.model, points.x_m[3:])
+        if not np.array_equal(x_ref, points.x_m):
+            names = tuple(f"x{x:g}" for x in points.x_m)
+        _check_finite(f, v, _temporal_psd_by_frequency(track, f, v).T, acc.transpose(1, 2, 0),
+                      names)
+    return acc
+
+
+def _temporal_psd_by_frequency(track: TrackSpectrum, f: np.ndarray, v: np.ndarray
+                               ) -> np.ndarray:
+    """Gᶠ = 2·S(ω/V)/V (eq 64), frequency-major (nf, n_speeds) [m² Hz⁻¹]."""
     omega = 2 * np.pi * f
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AccuracyWarning)  # as in track_temporal_psd
         with np.errstate(divide="ignore"):
-            g = one_sided_per_hz(spatial_to_temporal_psd(
-                track.spatial_psd(omega[:, None] / v), v))      # Gᶠ (eq 64), (nf, n)
-    omega4 = omega**4
-    with np.errstate(invalid="ignore"):
-        scale = np.where(omega4[:, None] > 0, omega4[:, None] * g, 0.0)  # ω⁴G → 0 at ω = 0
-    acc = points.squared_magnitude_checked(v)
-    acc *= scale[:, None, :]
-    if f[0] == 0:
-        acc[0] = 0.0  # eq 67 at ω = 0, whatever |Hc|² is there
-    # one sum finds any NaN or infinity (all terms are >= 0); only then look for where
-    if not (np.isfinite(np.sum(scale)) and np.isfinite(np.sum(acc))):
-        x_ref, names = reference_abscissae(points.model, points.x_m[3:])
-        if not np.array_equal(x_ref, points.x_m):
-            names = tuple(f"x{x:g}" for x in points.x_m)
-        _check_finite(f, v, g.T, acc.transpose(1, 2, 0), names)
-    return acc
+            return one_sided_per_hz(spatial_to_temporal_psd(
+                track.spatial_psd(omega[:, None] / v), v))
+
+
+def _acceleration_scale(track: TrackSpectrum, f: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """ω⁴·Gᶠ (eqs 64, 67; 0 at ω = 0), frequency-major (nf, n_speeds) [m² s⁻⁴ Hz⁻¹].
+
+    The factor of |Hc|² in the acceleration PSD; it does not depend on the vehicle, so it is
+    kept for reuse (a sweep's vehicles share it) like the filter factors, for spectra that
+    can be a key (all the named ones). Refuses a non-finite track PSD at f > 0.
+    """
+    def compute() -> tuple[np.ndarray, ...]:
+        g = _temporal_psd_by_frequency(track, f, v)
+        omega4 = (2 * np.pi * f)**4
+        with np.errstate(invalid="ignore"):
+            scale = np.where(omega4[:, None] > 0, omega4[:, None] * g, 0.0)
+        if not np.isfinite(np.sum(scale)):
+            _check_finite(f, v, g.T, np.zeros((1, v.size, f.size)), ("",))
+        return (scale,)
+
+    try:
+        hash(track)
+    except TypeError:
+        return compute()[0]
+    key = ("acceleration-scale", track, f.tobytes(), v.tobytes())
+    return _response._cached(key, 8 * f.size * v.size, compute)[0]
 
 
 def _check_finite(f: np.ndarray, speed_m_s: np.ndarray, g: np.ndarray, acc: np.ndarray,

@@ -45,13 +45,13 @@ __all__ = [
 
 
 _FILTER_CACHE_BYTES = 8 * 2**20
-"""Memory kept by :func:`_filter_factors` for reuse [bytes]."""
-_filter_cache: OrderedDict[tuple[bytes, bytes, float, float, str],
-                           tuple[np.ndarray, ...]] = OrderedDict()
+"""Memory kept by :func:`_cached` for reuse: the filter factors here and the track's
+ω⁴·Gᶠ of :mod:`railride.frequency.psd` (about 4 MB for a 100-speed map) [bytes]."""
+_filter_cache: OrderedDict[tuple[object, ...], tuple[np.ndarray, ...]] = OrderedDict()
 _filter_cache_lock = threading.Lock()
 
 
-def _cached(key: tuple[bytes, bytes, float, float, str], size: int,
+def _cached(key: tuple[object, ...], size: int,
             compute: Callable[[], tuple[np.ndarray, ...]]) -> tuple[np.ndarray, ...]:
     """``compute()``, or its earlier result under ``key`` (least recently used out first).
 
