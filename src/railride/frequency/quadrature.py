@@ -135,10 +135,18 @@ def weighted_simpson_with_error(base: np.ndarray, weights: np.ndarray,
     return s_h, rel
 
 
-def _weighted_values(base: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """y[c, w·nb + b, n] = weights[w, n]·base[n, b, c], shape (n_cases, n_weights·nb, nf)."""
-    nf, nb, n_cases = base.shape
-    y = weights[None, :, None, :] * base.transpose(2, 1, 0)[:, None]
+def _weighted_values(base: np.ndarray, weights: np.ndarray,
+                     done: np.ndarray | None = None) -> np.ndarray:
+    """y[c, w·nb + b, n] = weights[w, n]·base[n, b, c], shape (n_cases, n_weights·nb, nf).
+
+    Only the cases where ``done`` is true, when given.
+    """
+    cases_first = base.transpose(2, 1, 0)                       # (cases, nb, nf), a view
+    if done is not None:
+        cases_first = cases_first[done]                         # one copy, by whole rows
+    n_cases, nb, nf = cases_first.shape
+    y = np.empty((n_cases, weights.shape[0], nb, nf))
+    np.multiply(weights[None, :, None, :], cases_first[:, None], out=y)
     return y.reshape(n_cases, weights.shape[0] * nb, nf)
 
 
@@ -338,7 +346,7 @@ class _Weighted:
         return s_h, rel
 
     def values(self, base: np.ndarray, done: np.ndarray) -> np.ndarray:
-        return _weighted_values(base[:, :, done], self.weights)
+        return _weighted_values(base, self.weights, done)
 
     @staticmethod
     def cases(base: np.ndarray, k: np.ndarray) -> list[np.ndarray]:
