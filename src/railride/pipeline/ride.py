@@ -35,6 +35,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -44,6 +45,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from threadpoolctl import ThreadpoolController
 from tqdm.auto import tqdm
 
 from railride import validation
@@ -56,8 +58,12 @@ from railride.comfort.weighting import WeightingName, weighting_magnitude_square
 from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency import quadrature as integration
 from railride.frequency.geometric_filter import check_speed
-from railride.frequency.psd import acceleration_psd, track_wavenumber_warning
-from railride.frequency.response import PartialResponse, partial_response
+from railride.frequency.psd import (
+    point_acceleration_psd,
+    reference_abscissae,
+    track_wavenumber_warning,
+)
+from railride.frequency.response import PartialResponse, PointResponse, partial_response
 from railride.io.files import write_csv
 from railride.model.assembly import VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
@@ -345,12 +351,18 @@ def _solve(model: VehicleModel, frequency_hz: np.ndarray) -> PartialResponse:
 
 
 class _NestedGrid:
-    """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only."""
+    """Hp± on nested uniform grids of 2ᵏ + 1 points, refined by adding midpoints only.
+
+    Also Hc at the pipeline's points as filter factors (:meth:`points_at_level`), refined
+    the same way.
+    """
 
     def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
         self.model = model
         self.level = level
-        self.partial = _solve(model, integration.grid(band, level))
+        with _blas_controller().limit(limits=1, user_api="blas"):  # as in _MeanSquares.run
+            self.partial = _solve(model, integration.grid(band, level))
+        self._points: PointResponse | None = None
 
     def at_level(self, level: int) -> PartialResponse:
         """Hp± on the grid of ``level`` (solving only the frequencies not seen before)."""
@@ -361,11 +373,29 @@ class _NestedGrid:
                 model=self.model, frequency_hz=_interleave(f, mid.frequency_hz),
                 sym=_interleave(self.partial.sym, mid.sym),
                 anti=_interleave(self.partial.anti, mid.anti))
+            if self._points is not None:
+                # a frequency's factors do not depend on the grid: the new points only
+                new = mid.points(self._points.x_m)
+                self._points = PointResponse(
+                    model=self.model, frequency_hz=self.partial.frequency_hz,
+                    x_m=self._points.x_m, factors=_interleave(self._points.factors,
+                                                              new.factors))
             self.level += 1
         stride = 2 ** (self.level - level)
         p = self.partial
         return PartialResponse(model=self.model, frequency_hz=p.frequency_hz[::stride],
                                sym=p.sym[::stride], anti=p.anti[::stride])
+
+    def points_at_level(self, level: int, x_m: np.ndarray) -> PointResponse:
+        """Hc at abscissae ``x_m`` [m] on the grid of ``level``, as filter factors.
+
+        Formed once on the finest grid reached and shared by every coarser level (a
+        frequency's factors do not depend on the grid: :meth:`PartialResponse.points`).
+        """
+        if self._points is None or not np.array_equal(self._points.x_m, x_m):
+            self._points = self.partial.points(x_m)
+        self.at_level(level)
+        return self._points.subgrid(slice(None, None, 2 ** (self.level - level)))
 
 
 def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
@@ -379,6 +409,40 @@ def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
                 f"{name} = {float(v[i, j])!r} at {speeds[i] * 3.6:.6g} km/h, point "
                 f"{names[j]}: expected a finite value; the computation overflowed or lost "
                 "all accuracy for this vehicle and speed")
+
+
+@functools.cache
+def _blas_controller() -> ThreadpoolController:
+    """The process's thread pools, inspected once (threadpoolctl's inspection costs ~1 ms)."""
+    return ThreadpoolController()
+
+
+_WEIGHTINGS_CACHED_UP_TO = 12
+"""Finest level whose weighting tables are kept across calls (a sweep's vehicles share them;
+at most 4097 points × 5 weightings × 8 bytes each) [-]."""
+
+
+@functools.lru_cache(maxsize=32)
+def _weightings_cached(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                       level: int) -> np.ndarray:
+    out = _weightings(weights, band, level)
+    out.flags.writeable = False
+    return out
+
+
+def _weightings(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                level: int) -> np.ndarray:
+    full = integration.grid(band, level)
+    return np.stack([np.ones_like(full) if w is None else weighting_magnitude_squared(w, full)
+                     for w in weights])
+
+
+def _weightings_on_grid(weights: tuple[WeightingName | None, ...], band: tuple[float, float],
+                        level: int) -> np.ndarray:
+    """|W(f)|² of each weighting (ones for None) on the grid of ``level``, (nw, nf) [-]."""
+    if level <= _WEIGHTINGS_CACHED_UP_TO:
+        return _weightings_cached(weights, band, level)
+    return _weightings(weights, band, level)
 
 
 class _MeanSquares:
@@ -408,35 +472,25 @@ class _MeanSquares:
         """
         nw, npts = len(self.weights), self.npts
         level = np.minimum(_initial_level(self.band, speeds, self.spread_m), self.max_level)
+        x_all, names = reference_abscissae(self.grid.model, self.extra)
+        self.labels["x"], self.labels["names"] = x_all, names
 
-        def integrand_on(lvl: int, f: np.ndarray, cases: np.ndarray,
-                         odd: bool) -> np.ndarray:
-            # odd: only the odd points of the level's grid, f = grid(band, lvl)[1::2]
+        def weights(lvl: int) -> np.ndarray:
             if lvl not in self.weight_cache:
-                full = integration.grid(self.band, lvl)
-                self.weight_cache[lvl] = np.stack([
-                    np.ones_like(full) if w is None else weighting_magnitude_squared(w, full)
-                    for w in self.weights])
-            partial = self.grid.at_level(lvl)
-            weight = self.weight_cache[lvl]
-            if odd:
-                partial = PartialResponse(model=partial.model,
-                                          frequency_hz=partial.frequency_hz[1::2],
-                                          sym=partial.sym[1::2], anti=partial.anti[1::2])
-                weight = weight[:, 1::2]
-            spectra = acceleration_psd(partial.carbody(speeds[cases]), self.spectrum,
-                                       self.extra)
-            self.labels["x"], self.labels["names"] = spectra.x_m, spectra.point_names
-            acc = np.moveaxis(spectra.acceleration_psd_m2_s4_hz, 0, 1)  # (cases, npts, nf)
-            # quantities: (weighting, point) pairs, weighting-major
-            return (weight[None, :, None, :] * acc[:, None]).reshape(
-                cases.size, nw * npts, f.size)
+                self.weight_cache[lvl] = _weightings_on_grid(tuple(self.weights), self.band,
+                                                             lvl)
+            return self.weight_cache[lvl]
 
-        def integrand(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
-            return integrand_on(lvl, f, cases, odd=False)
+        # the integrand |W|²·PSD is given as the acceleration PSD (eq 67), frequency-major
+        # (nf, npts, cases), and the weightings: the quadrature forms the products only for
+        # the hook
+        def integrand(lvl: int, _f: np.ndarray, cases: np.ndarray) -> np.ndarray:
+            return point_acceleration_psd(self.grid.points_at_level(lvl, x_all),
+                                          self.spectrum, speeds[cases])
 
-        def midpoints(lvl: int, f: np.ndarray, cases: np.ndarray) -> np.ndarray:
-            return integrand_on(lvl, f, cases, odd=True)
+        def midpoints(lvl: int, _f: np.ndarray, cases: np.ndarray) -> np.ndarray:
+            points = self.grid.points_at_level(lvl, x_all).subgrid(slice(1, None, 2))
+            return point_acceleration_psd(points, self.spectrum, speeds[cases])
 
         def converged(cases: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
             assert hook is not None
@@ -444,12 +498,15 @@ class _MeanSquares:
 
         # bounded memory: the integrand block (cases × quantities × nf) and the arrays
         # behind it stay within about _BLOCK_ELEMENTS doubles, whatever the number of speeds
-        return integration.integrate_band(
-            integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
-            max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
-            on_converged=converged if hook is not None else None, on_progress=on_progress,
-            midpoints=midpoints,
-            max_kept=0 if speeds.size > _SPECTRA_CACHE_MAX_SPEEDS else None)
+        # one BLAS thread: the products are small, and threads spin on the shared cores
+        with _blas_controller().limit(limits=1, user_api="blas"):
+            return integration.integrate_band(
+                integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
+                max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
+                on_converged=converged if hook is not None else None,
+                on_progress=on_progress, midpoints=midpoints,
+                max_kept=0 if speeds.size > _SPECTRA_CACHE_MAX_SPEEDS else None,
+                weights=weights)
 
 
 def _content_top_hz(f: np.ndarray, psd: np.ndarray) -> float:
