@@ -447,7 +447,24 @@ def _run(model: VehicleModel, profile: TrackProfileLike, speed: float, n_out: in
     d = axle_positions(model.vehicle.carbody.bogie_semi_spacing,
                        model.vehicle.bogie.semi_wheelbase)
 
-    # A TrackProfile evaluates both at once, at about the cost of one.
+    # A TrackProfile evaluates both at once, at about the cost of one; on the run's grid
+    # of positions (every axle at b_j + n V/fs) all samples at once, by a chirp z-transform
+    on_grid = getattr(profile, "elevation_and_slope_on_grid", None)
+    if callable(on_grid):
+        n_total = n_run + n_out
+        starts = s0 - speed * (n_run / fs) + d
+        eta_raw, slope_raw = on_grid(starts, speed / fs, n_total)
+        eta_all = _check_profile_values("elevation", eta_raw, (d.size, n_total))
+        rate_all = _check_profile_values("slope", slope_raw, (d.size, n_total))
+        rate_all *= speed
+
+        def grid_inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+            return eta_all[:, k0:k1], rate_all[:, k0:k1]
+
+        axle, disp, acc = _integrate(model, fs, n_total, n_run, grid_inputs, x_out, progress)
+        return SimulationResult(time_s=np.arange(n_out) / fs, speed_m_s=speed,
+                                axle_irregularity_m=axle, x_m=x_out, displacement_m=disp,
+                                acceleration_m_s2=acc, run_in_s=n_run / fs, profile=profile)
     both = getattr(profile, "elevation_and_slope", None)
 
     def inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:

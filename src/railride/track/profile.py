@@ -38,6 +38,7 @@ from railride.track.spectra import (
     TrackSpectrum,
     wavelength_band_to_wavenumbers,
 )
+from railride.track.uniform_sum import uniform_harmonic_sums
 from railride.validation import (
     error,
     finite_array,
@@ -183,6 +184,46 @@ class TrackProfile:
         """
         elevation, slope = self._evaluate(position_m, (0, 1))
         return elevation, slope
+
+    def elevation_and_slope_on_grid(
+        self, start_m: ArrayLike, step_m: float, count: int
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Evaluate ``eta`` and ``d eta / ds`` at ``start_m[j] + n step_m``, n = 0 … count−1.
+
+        What the time-domain simulation needs: each axle j sees the profile at
+        ``b_j + n V/fs``. On the uniform wavenumber grid this is a chirp z-transform
+        (:func:`railride.track.uniform_sum.uniform_harmonic_sums`), its phases exact for the
+        positions ``b_j + n ds`` in exact arithmetic on the given floats, so it does not
+        carry the round-off of the positions ``b_j + n ds`` computed in float64 (≈ 1e-16
+        of the distance, about 1e-12 of the slope's RMS after 50 km) that
+        :meth:`elevation_and_slope` is given. A non-uniform grid (or a single component)
+        evaluates :meth:`elevation_and_slope` at those float64 positions.
+
+        Parameters
+        ----------
+        start_m : array_like
+            First position of each row ``b_j``, shape (J,) [m].
+        step_m : float
+            Position step ``ds`` > 0 [m].
+        count : int
+            Positions per row N ≥ 1 [-].
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Elevation ``eta`` [m] and slope [-], each of shape (J, N).
+        """
+        starts = finite_array("start_m", start_m, "m", ndim=1, min_size=1)
+        step = positive_finite("step_m", step_m, "m")
+        n = integer("count", count, minimum=1)
+        grid = self._uniform_grid()
+        # the chirp's integers (≤ 2(N + 4K) + 2^21) squared must stay below 2^54 (turns)
+        reach = 2 * (n + 4 * self.wavenumber_rad_m.size) + 2**21
+        if grid is None or reach**2 >= 2**54:
+            positions = starts[:, None] + step * np.arange(n)
+            return self.elevation_and_slope(positions)
+        coefficients = self.amplitude_m * np.exp(1j * self.phase_rad)
+        return uniform_harmonic_sums(coefficients, grid[0], grid[1], starts, step, n)
 
     # -- evaluation ----------------------------------------------------------------------
 
