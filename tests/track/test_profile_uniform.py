@@ -182,3 +182,13 @@ def test_simulate_over_the_grid_equals_the_pointwise_path():
         scale = np.sqrt(np.mean(b**2, axis=1, keepdims=True))
         # both exact to round-off over 650 m (positions' round-off ~1e-13 m)
         assert np.max(np.abs(a - b) / scale) <= 1e-12, name
+
+
+def test_helper_thread_does_not_change_the_numbers(monkeypatch):
+    profile = synthesize_profile(track_spectrum("ore-b176-high"), 900.0, seed=6)
+    results = []
+    for cores in (1, 2):
+        monkeypatch.setattr(uniform_sum, "_cores", lambda cores=cores: cores)
+        results.append(profile.elevation_and_slope_on_grid(STARTS_M, 0.2, 4000))
+    for one, two in zip(*results, strict=True):
+        assert_array_equal(one, two)

@@ -58,8 +58,12 @@ RECORD_DIGITS = 13
 """Significant digits of the numbers :func:`write_record_csv` writes [-]: a value read back
 differs from the one written by at most half a unit in the 13th digit, 5e-13 relative."""
 
-_RECORD_ROWS_PER_BLOCK = 16384
-"""Rows formatted at once by :func:`format_record_rows` (about 6 MB of work arrays)."""
+_RECORD_ROWS_PER_BLOCK = 4096
+"""Rows formatted at once by :func:`format_record_rows` (work arrays of ~0.3 MB that stay
+in the cache and in the allocator's free lists: larger blocks measured slower)."""
+
+_RECORD_BLOCKS_PER_WRITE = 8
+"""Blocks formatted (half of them on a helper thread) and written by one ``write``."""
 
 _RECORD_WIDTH = 24
 """Bytes reserved per number by :func:`format_record_rows`: sign, digit, point, pad,
@@ -470,14 +474,19 @@ def format_record_rows(data: np.ndarray) -> bytes:
     n = x.size
     a = np.abs(x)
     zero = a == 0.0
-    a[zero] = 1.0
-    e = np.floor(np.log10(a)).astype(np.int64)
+    has_zero = bool(zero.any())
+    if has_zero:
+        a[zero] = 1.0
+    e = np.log10(a)
+    np.floor(e, out=e)
+    e = e.astype(np.int64)
     m = _mantissa(a, e)
     low, high = 10 ** (RECORD_DIGITS - 1), 10 ** RECORD_DIGITS
     for fix, shift in ((m >= high, 1), (m < low, -1)):  # log10 one off at a power of ten
         if np.any(fix):
             e[fix] += shift
             m[fix] = _mantissa(a[fix], e[fix])
+    # np.take, not fancy indexing, for the table look-ups: the same values, 2-10x faster
     lead = m // 10**12
     rest = m - lead * 10**12
     g1 = rest // 10**8
@@ -487,21 +496,31 @@ def format_record_rows(data: np.ndarray) -> bytes:
     index = e + _EXPONENT_OFFSET
     buf = np.empty((n, _RECORD_WIDTH), dtype=np.uint8)
     words = buf.view(np.uint32)
-    words[:, 0] = tables["lead"][lead]
-    words[:, 1] = tables["groups"][g1]
-    words[:, 2] = tables["groups"][g2]
-    words[:, 3] = tables["groups"][g3]
-    words[:, 4] = tables["exponent"][index]
-    buf[:, 20] = tables["ones"][index]
+    groups = tables["groups"]
+    words[:, 0] = np.take(tables["lead"], lead)
+    words[:, 1] = np.take(groups, g1)
+    words[:, 2] = np.take(groups, g2)
+    words[:, 3] = np.take(groups, g3)
+    words[:, 4] = np.take(tables["exponent"], index)
+    buf[:, 20] = np.take(tables["ones"], index)
     buf[:, 21] = ord(",")
     buf[cols - 1::cols, 21] = ord("\n")  # the last number of each row
     # fraction digits kept: 12 minus the trailing zeros of the groups g1 g2 g3
     zeros = tables["zeros"]
-    fraction = 12 - zeros[g3] - (g3 == 0) * (zeros[g2] + (g2 == 0) * zeros[g1])
-    code = ((x < 0.0) * 13 + fraction) * 2 + (np.abs(e) >= 100)
-    code[zero] = 2 * 13 * 2
-    buf[zero, 1] = ord("0")
-    return buf[tables["keep"][code]].tobytes()
+    dropped = np.take(zeros, g3)
+    empty = g3 == 0
+    if empty.any():
+        dropped[empty] += np.take(zeros, g2[empty]) + (g2[empty] == 0) * np.take(
+            zeros, g1[empty])
+    code = (x < 0.0) * 26  # ((negative * 13 + fraction) * 2 + 3-digit exponent)
+    code += 24
+    code -= 2 * dropped
+    code += np.abs(e) >= 100
+    if has_zero:
+        code[zero] = 2 * 13 * 2
+        buf[zero, 1] = ord("0")
+    keep = np.take(tables["keep"], code, axis=0)
+    return np.compress(keep.ravel(), buf.ravel()).tobytes()
 
 
 def _mantissa(a: np.ndarray, e: np.ndarray) -> np.ndarray:
@@ -509,8 +528,9 @@ def _mantissa(a: np.ndarray, e: np.ndarray) -> np.ndarray:
     power = (RECORD_DIGITS - 1) - e
     half = power // 2
     powers = _TABLES["powers"]
-    return np.rint(a * powers[half + _EXPONENT_OFFSET]
-                   * powers[power - half + _EXPONENT_OFFSET]).astype(np.int64)
+    scaled = a * np.take(powers, half + _EXPONENT_OFFSET)
+    scaled *= np.take(powers, power - half + _EXPONENT_OFFSET)
+    return np.rint(scaled, out=scaled).astype(np.int64)
 
 
 def write_record_table(handle: IO[str] | IO[bytes],
@@ -546,13 +566,50 @@ def _write_record_rows(handle: IO[str] | IO[bytes], header: Sequence[str],
         handle, (io.RawIOBase, io.BufferedIOBase))
     line = io.StringIO()
     csv.writer(line, lineterminator="\n").writerow(header)
-    blocks = [line.getvalue().encode("utf-8")]
-    for start in range(0, data.shape[0], _RECORD_ROWS_PER_BLOCK):
-        blocks.append(format_record_rows(data[start:start + _RECORD_ROWS_PER_BLOCK]))
-        if len(blocks) >= 8 or start + _RECORD_ROWS_PER_BLOCK >= data.shape[0]:
-            chunk = b"".join(blocks)
-            handle.write(chunk.decode("ascii") if text else chunk)  # type: ignore[arg-type]
-            blocks = []
+    first = line.getvalue().encode("utf-8")
+    handle.write(first.decode("utf-8") if text else first)  # type: ignore[arg-type]
+    rows = _RECORD_ROWS_PER_BLOCK
+    batch = rows * _RECORD_BLOCKS_PER_WRITE
+    for start in range(0, data.shape[0], batch):
+        blocks = [data[i:i + rows] for i in range(start, min(start + batch, data.shape[0]),
+                                                  rows)]
+        chunk = b"".join(_formatted(blocks))
+        handle.write(chunk.decode("ascii") if text else chunk)  # type: ignore[arg-type]
+
+
+def _formatted(blocks: list[np.ndarray]) -> list[bytes]:
+    """:func:`format_record_rows` of each block, in order; the second half on a helper thread.
+
+    numpy releases the GIL in the formatting's array operations, so on two cores the two
+    halves run at once; with one core the blocks are formatted in the calling thread.
+    """
+    half = len(blocks) // 2
+    if half == 0 or _cores() < 2:
+        return [format_record_rows(block) for block in blocks]
+    second: list[bytes] = []
+    errors: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            second.extend(format_record_rows(block) for block in blocks[half:])
+        except BaseException as exc:  # re-raised in the calling thread
+            errors.append(exc)
+
+    helper = threading.Thread(target=work, name="railride-csv", daemon=True)
+    helper.start()
+    try:
+        first = [format_record_rows(block) for block in blocks[:half]]
+    finally:
+        helper.join()
+    if errors:
+        raise errors[0]
+    return first + second
+
+
+def _cores() -> int:
+    """CPUs this process may run on [-]."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
 
 
 def write_record_csv(path: str | os.PathLike[str],

@@ -28,6 +28,9 @@ References
 from __future__ import annotations
 
 import math
+import os
+import threading
+from collections.abc import Callable
 from fractions import Fraction
 
 import numpy as np
@@ -99,6 +102,40 @@ def _unit(turn: NDArray[np.float64]) -> NDArray[np.complex128]:
     return out
 
 
+def _on_two_threads(work: Callable[[range], None], rows: int) -> None:
+    """Run ``work`` over rows 0 … rows−1, the second half on a helper thread (2+ cores).
+
+    The rows are independent and numpy releases the GIL in its FFTs and array arithmetic,
+    so two cores run the halves at once; the results do not depend on the split.
+    """
+    half = rows // 2
+    if half == 0 or _cores() < 2:
+        work(range(rows))
+        return
+    errors: list[BaseException] = []
+
+    def second() -> None:
+        try:
+            work(range(half, rows))
+        except BaseException as exc:  # re-raised in the calling thread
+            errors.append(exc)
+
+    helper = threading.Thread(target=second, name="railride-profile", daemon=True)
+    helper.start()
+    try:
+        work(range(half))
+    finally:
+        helper.join()
+    if errors:
+        raise errors[0]
+
+
+def _cores() -> int:
+    """CPUs this process may run on [-]."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
+
+
 def fft_length(n: int) -> int:
     """Smallest 2^a 3^b 5^c ≥ n (a fast FFT length for numpy.fft) [-]."""
     best = 1 << max(0, (n - 1).bit_length())
@@ -163,8 +200,8 @@ def uniform_harmonic_sums(
     if length > max(MAX_FFT_LENGTH, fft_length(4 * k_count)):
         length = max(MAX_FFT_LENGTH, fft_length(4 * k_count))
     block = length - k_count + 1
-    # the spectra of u_k exp(iβk²/2) per row (and its slope form), reused by every block
-    spectra = []
+    # u_k exp(iβk²/2) per row: c_k exp(iΩ_k b_j) without the n-dependent factors
+    inputs = []
     for b in starts:
         start = Fraction(float(b))
         offset = _unit(turns(k, Fraction(step) * start / two_pi))
@@ -172,7 +209,8 @@ def uniform_harmonic_sums(
             (Fraction(omega_0) * start / two_pi) % 1)))
         u = coefficients * offset
         u *= chirp_k
-        spectra.append((np.fft.fft(u, n=length), np.fft.fft(u * (1j * wavenumber), n=length)))
+        inputs.append(u)
+    slope_factor = 1j * wavenumber
     for n0 in range(0, count, block):
         n1 = min(n0 + block, count)
         # kernel exp(−iβm²/2), m = n0 − (K − 1) … n0 + block − 1, at index m − n0 mod L
@@ -181,9 +219,16 @@ def uniform_harmonic_sums(
         kernel = np.fft.fft(np.roll(kernel, -(k_count - 1)))
         n = np.arange(n0, n1, dtype=np.int64)
         out_phase = _unit(turns(n * n, half_chirp) + turns(n, per_sample))
-        for row, (value_spectrum, slope_spectrum) in enumerate(spectra):
-            for target, spectrum in ((eta, value_spectrum), (slope, slope_spectrum)):
-                y = np.fft.ifft(spectrum * kernel)[: n1 - n0]
-                y *= out_phase
-                target[row, n0:n1] = y.real
+
+        def convolve(rows: range, n0: int = n0, n1: int = n1, kernel: NDArray[np.complex128]
+                     = kernel, out_phase: NDArray[np.complex128] = out_phase) -> None:
+            for row in rows:
+                for target, u in ((eta, inputs[row]), (slope, inputs[row] * slope_factor)):
+                    spectrum = np.fft.fft(u, n=length)
+                    spectrum *= kernel
+                    y = np.fft.ifft(spectrum)[: n1 - n0]
+                    y *= out_phase
+                    target[row, n0:n1] = y.real
+
+        _on_two_threads(convolve, starts.size)
     return eta, slope
