@@ -14,6 +14,7 @@ import io
 import numpy as np
 import pytest
 
+from railride import threads
 from railride.io import files
 from railride.io.files import format_record_rows, write_record_csv, write_record_table
 
@@ -21,7 +22,7 @@ from railride.io.files import format_record_rows, write_record_csv, write_record
 @pytest.mark.parametrize("cores", [1, 2])
 @pytest.mark.parametrize("rows", [1, 2, 4096, 4097, 8 * 4096 + 5, 17 * 4096 + 3])
 def test_blocks_and_threads_write_the_table_in_order(tmp_path, monkeypatch, cores, rows):
-    monkeypatch.setattr(files, "_cores", lambda: cores)
+    monkeypatch.setattr(threads, "available_cores", lambda: cores)
     rng = np.random.default_rng(rows)
     table = {"time_s": np.arange(rows) / 200.0,
              "a_m_s2": rng.normal(size=rows) * 10.0 ** rng.integers(-5, 5, size=rows),
@@ -37,7 +38,7 @@ def test_blocks_and_threads_write_the_table_in_order(tmp_path, monkeypatch, core
 
 
 def test_an_error_on_the_helper_thread_reaches_the_caller(tmp_path, monkeypatch):
-    monkeypatch.setattr(files, "_cores", lambda: 2)
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
     def failing(block: np.ndarray) -> bytes:
         if block[0, 0] == 5 * 4096:  # block 5 of 8: the second half, on the helper thread
             raise MemoryError("block")

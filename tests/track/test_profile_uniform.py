@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
+from railride import threads
 from railride.errors import ParameterError
 from railride.model.vehicle import preset
 from railride.timedomain.simulate import simulate
@@ -188,7 +189,7 @@ def test_helper_thread_does_not_change_the_numbers(monkeypatch):
     profile = synthesize_profile(track_spectrum("ore-b176-high"), 900.0, seed=6)
     results = []
     for cores in (1, 2):
-        monkeypatch.setattr(uniform_sum, "_cores", lambda cores=cores: cores)
+        monkeypatch.setattr(threads, "available_cores", lambda cores=cores: cores)
         results.append(profile.elevation_and_slope_on_grid(STARTS_M, 0.2, 4000))
     for one, two in zip(*results, strict=True):
         assert_array_equal(one, two)

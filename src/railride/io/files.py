@@ -40,7 +40,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from railride import validation
+from railride import threads, validation
 from railride.errors import ParameterError
 
 __all__ = ["CSV_NUMBER_FORMAT", "RECORD_DIGITS", "check_output", "format_record_rows",
@@ -581,35 +581,15 @@ def _formatted(blocks: list[np.ndarray]) -> list[bytes]:
     """:func:`format_record_rows` of each block, in order; the second half on a helper thread.
 
     numpy releases the GIL in the formatting's array operations, so on two cores the two
-    halves run at once; with one core the blocks are formatted in the calling thread.
+    halves run at once (:func:`railride.threads.in_two_threads`).
     """
     half = len(blocks) // 2
-    if half == 0 or _cores() < 2:
+    if half == 0:
         return [format_record_rows(block) for block in blocks]
-    second: list[bytes] = []
-    errors: list[BaseException] = []
-
-    def work() -> None:
-        try:
-            second.extend(format_record_rows(block) for block in blocks[half:])
-        except BaseException as exc:  # re-raised in the calling thread
-            errors.append(exc)
-
-    helper = threading.Thread(target=work, name="railride-csv", daemon=True)
-    helper.start()
-    try:
-        first = [format_record_rows(block) for block in blocks[:half]]
-    finally:
-        helper.join()
-    if errors:
-        raise errors[0]
+    first, second = threads.in_two_threads(
+        lambda: [format_record_rows(block) for block in blocks[:half]],
+        lambda: [format_record_rows(block) for block in blocks[half:]])
     return first + second
-
-
-def _cores() -> int:
-    """CPUs this process may run on [-]."""
-    affinity = getattr(os, "sched_getaffinity", None)
-    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
 
 
 def write_record_csv(path: str | os.PathLike[str],

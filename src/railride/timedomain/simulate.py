@@ -49,6 +49,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from railride import threads
 from railride import validation as check
 from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency.geometric_filter import (
@@ -304,14 +305,31 @@ def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
             sel = slice(max(n_skip - k0, 0), k1 - k0)
             if hi > lo:
                 axle[:, lo:hi] = eta[:, sel]
-            for recursion, signs, _, _ in channels:
-                u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
-                y = recursion.advance(u, ud, sel)  # w, then ẅ, at the points
+            for y in _advance_channels(channels, eta, eta_dot, sel):  # w, then ẅ, at the points
                 if hi > lo:
                     disp[:, lo:hi] += y[:x_out.size]
                     acc[:, lo:hi] += y[x_out.size:]
             bar.update(k1 - k0)
     return axle, disp, acc
+
+
+def _advance_channels(channels: list[Channel], eta: np.ndarray, eta_dot: np.ndarray,
+                      sel: slice) -> list[np.ndarray]:
+    """Advance every system over one chunk; the outputs in the systems' order.
+
+    The ± systems are independent: with two of them the second advances on a helper
+    thread (:func:`railride.threads.in_two_threads`); the caller adds the outputs in the
+    same order either way, so the sums are the same to the bit.
+    """
+    def advance(channel: Channel) -> np.ndarray:
+        recursion, signs, _, _ = channel
+        u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
+        return recursion.advance(u, ud, sel)
+
+    if len(channels) == 2:
+        return list(threads.in_two_threads(lambda: advance(channels[0]),
+                                           lambda: advance(channels[1])))
+    return [advance(channel) for channel in channels]
 
 
 class _NoBar:

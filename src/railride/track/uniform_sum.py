@@ -28,13 +28,13 @@ References
 from __future__ import annotations
 
 import math
-import os
-import threading
-from collections.abc import Callable
 from fractions import Fraction
+from functools import partial
 
 import numpy as np
 from numpy.typing import NDArray
+
+from railride.threads import in_two_threads
 
 __all__ = ["MAX_FFT_LENGTH", "fft_length", "turns", "uniform_harmonic_sums"]
 
@@ -100,40 +100,6 @@ def _unit(turn: NDArray[np.float64]) -> NDArray[np.complex128]:
     out.real = np.cos(angle)
     out.imag = np.sin(angle)
     return out
-
-
-def _on_two_threads(work: Callable[[range], None], rows: int) -> None:
-    """Run ``work`` over rows 0 … rows−1, the second half on a helper thread (2+ cores).
-
-    The rows are independent and numpy releases the GIL in its FFTs and array arithmetic,
-    so two cores run the halves at once; the results do not depend on the split.
-    """
-    half = rows // 2
-    if half == 0 or _cores() < 2:
-        work(range(rows))
-        return
-    errors: list[BaseException] = []
-
-    def second() -> None:
-        try:
-            work(range(half, rows))
-        except BaseException as exc:  # re-raised in the calling thread
-            errors.append(exc)
-
-    helper = threading.Thread(target=second, name="railride-profile", daemon=True)
-    helper.start()
-    try:
-        work(range(half))
-    finally:
-        helper.join()
-    if errors:
-        raise errors[0]
-
-
-def _cores() -> int:
-    """CPUs this process may run on [-]."""
-    affinity = getattr(os, "sched_getaffinity", None)
-    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
 
 
 def fft_length(n: int) -> int:
@@ -230,5 +196,7 @@ def uniform_harmonic_sums(
                     y *= out_phase
                     target[row, n0:n1] = y.real
 
-        _on_two_threads(convolve, starts.size)
+        # the rows are independent: the second half on a helper thread
+        first, second = range(starts.size // 2), range(starts.size // 2, starts.size)
+        in_two_threads(partial(convolve, first), partial(convolve, second))
     return eta, slope

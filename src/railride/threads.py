@@ -1,0 +1,66 @@
+"""Two pieces of array work at once on a two-core machine (a helper thread).
+
+numpy releases the GIL inside its array operations (ufuncs, ``take``, ``compress``, the
+FFTs), so two independent pieces of array work run at once on two threads. railride's
+long-record paths (the synthetic profile's transforms, the two systems of the time-domain
+integration, the record CSV formatting) split their work in two with :func:`in_two_threads`;
+the results never depend on the split (each piece writes its own outputs).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable
+from typing import TypeVar
+
+__all__ = ["available_cores", "in_two_threads"]
+
+First = TypeVar("First")
+Second = TypeVar("Second")
+
+
+def available_cores() -> int:
+    """CPUs this process may run on (its affinity mask where the OS has one) [-]."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
+
+
+def in_two_threads(first: Callable[[], First],
+                   second: Callable[[], Second]) -> tuple[First, Second]:
+    """Run ``second`` on a helper thread while ``first`` runs in the caller; return both.
+
+    With one core available both run in the caller, ``first`` then ``second``. An
+    exception of either is raised in the caller once both have finished (the caller's
+    own first).
+
+    Parameters
+    ----------
+    first, second : callable
+        Independent pieces of work without arguments.
+
+    Returns
+    -------
+    tuple
+        ``(first(), second())``.
+    """
+    if available_cores() < 2:
+        return first(), second()
+    results: list[Second] = []
+    errors: list[BaseException] = []
+
+    def helper_work() -> None:
+        try:
+            results.append(second())
+        except BaseException as exc:  # re-raised in the calling thread
+            errors.append(exc)
+
+    helper = threading.Thread(target=helper_work, name="railride-helper", daemon=True)
+    helper.start()
+    try:
+        mine = first()
+    finally:
+        helper.join()
+    if errors:
+        raise errors[0]
+    return mine, results[0]

@@ -1,0 +1,46 @@
+"""Tests of railride.threads: the helper thread's results, order and errors.
+
+Reference: the same callables run one after the other in the calling thread.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import pytest
+
+from railride import threads
+
+
+@pytest.mark.parametrize("cores", [1, 2])
+def test_results_in_order_and_where_they_ran(monkeypatch, cores):
+    monkeypatch.setattr(threads, "available_cores", lambda: cores)
+    caller = threading.get_ident()
+    first, second = threads.in_two_threads(lambda: ("a", threading.get_ident()),
+                                           lambda: ("b", threading.get_ident()))
+    assert first == ("a", caller)
+    assert second[0] == "b"
+    assert (second[1] == caller) == (cores == 1)
+
+
+@pytest.mark.parametrize("cores", [1, 2])
+@pytest.mark.parametrize("failing", ["first", "second"])
+def test_an_error_of_either_reaches_the_caller(monkeypatch, cores, failing):
+    monkeypatch.setattr(threads, "available_cores", lambda: cores)
+    done = []
+
+    def work(name: str) -> str:
+        if name == failing:
+            raise ValueError(name)
+        done.append(name)
+        return name
+
+    with pytest.raises(ValueError, match=failing):
+        threads.in_two_threads(lambda: work("first"), lambda: work("second"))
+    # with two cores both ran to completion before the caller saw the error
+    if cores == 2:
+        assert done == ["second" if failing == "first" else "first"]
+
+
+def test_available_cores_is_a_positive_count():
+    assert isinstance(threads.available_cores(), int) and threads.available_cores() >= 1
