@@ -10,7 +10,9 @@ Run:  PYTHONPATH=src /work/venv/bin/python benchmarks/bench_simulate.py [--json]
    series dampers: unit strings and mode tables, so pint and scipy.interpolate are
    imported). The reference, measured in the same run: the same simulation through the
    library written by ``numpy.savetxt(fmt="%.12g")``, as railride wrote it up to 0.2 (a
-   subprocess too). Prints the real-time factor (target >= 2000, i.e. <= 0.6 s).
+   subprocess too). Prints the real-time factor (target >= 2000, i.e. <= 0.6 s). Also
+   ``simulate --profile`` over a 20 km measured profile file (0.5 m spacing), against the
+   library run over the same file written by numpy.savetxt.
 1. railride.timedomain.simulate on the preset coach at 200 km/h, fs = 200 Hz, a 300 s
    record over a synthetic ORE B176 "high quality" profile (railride.track.profile),
    including the track evaluation and the default run-in.
@@ -109,6 +111,35 @@ with open("run.csv", "w") as handle:
 """The straightforward path: the library's simulation written by numpy.savetxt."""
 
 
+PROFILE_SAVETXT_PATH = """
+import numpy as np
+from railride.model.vehicle import preset
+from railride.timedomain.measured_track import simulate_on_profile
+from railride.track.measured import read_profile_csv
+result = simulate_on_profile(preset(), read_profile_csv("measured.csv"), 200 / 3.6, fs_hz=200.0)
+table = result.to_table()
+with open("run.csv", "w") as handle:
+    handle.write(",".join(table) + "\\n")
+    np.savetxt(handle, np.column_stack(list(table.values())), fmt="%.12g", delimiter=",")
+"""
+"""The straightforward path for ``simulate --profile``: the library run, numpy.savetxt."""
+
+MEASURED_LENGTH_M = 20000.0
+"""Length of the measured profile of ``simulate --profile`` (0.5 m spacing) [m]."""
+
+
+def measured_profile(folder: str, seed: int) -> str:
+    """A 20 km "measured" profile file (a synthetic ORE B176 profile, 0.5 m spacing)."""
+    profile = make_profile(MEASURED_LENGTH_M, seed)
+    distance = np.arange(0.0, MEASURED_LENGTH_M, 0.5)  # lambda >= 1 m: 56 Hz at 200 km/h
+    path = os.path.join(folder, "measured.csv")
+    with open(path, "w", encoding="utf-8") as handle:
+        handle.write("distance_m,longitudinal_level_m\n")
+        np.savetxt(handle, np.column_stack([distance, profile.elevation(distance)]),
+                   fmt=("%.2f", "%.6e"), delimiter=",")
+    return path
+
+
 def hidden_vehicle(folder: str) -> str:
     """The template with masses, stiffnesses and dampings scaled by 1.17: a "hidden" vehicle."""
     lines = []
@@ -151,6 +182,20 @@ def bench_end_to_end(args: argparse.Namespace) -> None:
                 row(f"railride simulate --duration 1200 --fs 200 -o run{suffix}, {label}, "
                     "end to end (CPU)", cpu, "same run, library + numpy.savetxt %.12g "
                     "(subprocess, CPU)", reference[1], "<= 0.6 s")
+        measured_profile(folder, args.seed)
+        command = [sys.executable, "-m", "railride", "simulate", "--profile", "measured.csv",
+                   "--speed", "200", "--fs", "200", "-o", "run.csv"]
+        reference = timed_subprocess([sys.executable, "-c", PROFILE_SAVETXT_PATH], args.repeat,
+                                     folder)
+        wall, cpu = timed_subprocess(command, args.repeat, folder)
+        say(f"railride simulate --profile ({MEASURED_LENGTH_M / 1000:g} km measured profile) -> "
+            f"run.csv: {wall:.3f} s wall, {cpu:.3f} s CPU (best of {args.repeat}); library + "
+            f"numpy.savetxt: {reference[0]:.3f} s wall, {reference[1]:.3f} s CPU -> "
+            f"{reference[0] / wall:.1f}x faster")
+        for what, mine, theirs in (("wall", wall, reference[0]), ("CPU", cpu, reference[1])):
+            row(f"railride simulate --profile (20 km measured) -o run.csv, preset, end to end "
+                f"({what})", mine, "same run, library + numpy.savetxt %.12g (subprocess"
+                f"{', CPU' if what == 'CPU' else ''})", theirs, "not slower than before")
 
 
 def make_profile(length_m: float, seed: int):
