@@ -94,11 +94,13 @@ def test_grid_evaluation_keeps_its_accuracy_far_along_a_long_track():
     eta_ref = np.hstack([r[0] for r in ref])
     slope_ref = np.hstack([r[1] for r in ref])
     sigma, sigma_slope = rms(profile)
-    # measured: 4e-15 and 1e-14 of the RMS; the float64 positions alone give ~1e-12
+    # measured: 1.7e-15 and 2.1e-15 of the RMS; the pointwise evaluation at the float64
+    # positions 6e-13 and 4e-12
     assert_allclose(eta[:, picks], eta_ref, rtol=0, atol=1e-13 * sigma)
     assert_allclose(slope[:, picks], slope_ref, rtol=0, atol=1e-13 * sigma_slope)
     # and it agrees with the pointwise evaluation at the float64 positions to the
     # latter's position round-off: |ds| eps n ~ 2e-12 m times Omega_max = 6.3 rad/m
+    # (measured: 3.5e-12 and 2.6e-11 of the RMS)
     positions = STARTS_M[:2, None] + step * np.arange(count)
     eta_p, slope_p = profile.elevation_and_slope(positions)
     assert_allclose(eta, eta_p, rtol=0, atol=2e-11 * sigma)
