@@ -14,6 +14,12 @@ from the equations of motion, not from differences. :func:`simulate` runs in fro
 equilibrium over :func:`default_run_in` and refuses a profile whose declared band reaches
 fs/2; :func:`simulate_axle_inputs` takes the axle inputs directly.
 
+Over a profile with ``elevation_and_slope_on_grid`` (a
+:class:`railride.track.profile.TrackProfile`) the inputs of the whole run, every axle at
+b_j + n·V/fs, come from one call (a chirp z-transform, exact phases); any other profile is
+evaluated chunk by chunk at the float64 positions. On two cores the ± systems advance on
+two threads (:mod:`railride.threads`; the same numbers to the bit).
+
 Each system is integrated by :mod:`railride.timedomain.integrator`; the sizes
 (coordinates per system, inputs) are read from the model's matrices, and which coordinates
 move the carbody, and how, from their names (:func:`carbody_participation`).
