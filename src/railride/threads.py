@@ -1,10 +1,12 @@
 """Two pieces of array work at once on a two-core machine (a helper thread).
 
 numpy releases the GIL inside its array operations (ufuncs, ``take``, ``compress``, the
-FFTs), so two independent pieces of array work run at once on two threads. railride's
-long-record paths (the synthetic profile's transforms, the two systems of the time-domain
-integration, the record CSV formatting) split their work in two with :func:`in_two_threads`;
-the results never depend on the split (each piece writes its own outputs).
+FFTs), so two independent pieces of large array work run at once on two threads: the
+synthetic profile's transforms on the run's grid (four axles, FFTs of ~300,000 points)
+split their axles in two with :func:`in_two_threads`; the results never depend on the
+split (each piece writes its own outputs). Work made of many small array steps (the
+record CSV formatting, the modal recursion) was measured slower on two threads, the GIL
+changing hands at every step, and stays on one.
 """
 
 from __future__ import annotations

@@ -165,17 +165,3 @@ def test_missing_speed_is_a_usage_error(capsys):
     assert main(["simulate", "--duration", "2", "-o", "-"]) == 2
     assert "--speed" in capsys.readouterr().err
 
-
-def test_helper_thread_does_not_change_the_simulated_numbers(monkeypatch):
-    # the ± systems advance on two threads; their outputs are added in the same order
-    from railride import threads
-
-    runs = []
-    for cores in (1, 2):
-        monkeypatch.setattr(threads, "available_cores", lambda cores=cores: cores)
-        runs.append(simulate_on_track(preset(), "ore-b176-high", 40.0, duration_s=4.0,
-                                      seed=2, run_in_s=1.0, x_m=[2.0]))
-    one, two = runs
-    assert_array_equal(one.acceleration_m_s2, two.acceleration_m_s2)
-    assert_array_equal(one.displacement_m, two.displacement_m)
-    assert_array_equal(one.axle_irregularity_m, two.axle_irregularity_m)

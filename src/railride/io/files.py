@@ -40,7 +40,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from railride import threads, validation
+from railride import validation
 from railride.errors import ParameterError
 
 __all__ = ["CSV_NUMBER_FORMAT", "RECORD_DIGITS", "check_output", "format_record_rows",
@@ -63,7 +63,8 @@ _RECORD_ROWS_PER_BLOCK = 4096
 in the cache and in the allocator's free lists: larger blocks measured slower)."""
 
 _RECORD_BLOCKS_PER_WRITE = 8
-"""Blocks formatted (half of them on a helper thread) and written by one ``write``."""
+"""Blocks formatted and written by one ``write`` (a helper thread for half of them was
+measured slower: the GIL changes hands at every one of the formatting's small steps)."""
 
 _RECORD_WIDTH = 24
 """Bytes reserved per number by :func:`format_record_rows`: sign, digit, point, pad,
@@ -573,23 +574,8 @@ def _write_record_rows(handle: IO[str] | IO[bytes], header: Sequence[str],
     for start in range(0, data.shape[0], batch):
         blocks = [data[i:i + rows] for i in range(start, min(start + batch, data.shape[0]),
                                                   rows)]
-        chunk = b"".join(_formatted(blocks))
+        chunk = b"".join([format_record_rows(block) for block in blocks])
         handle.write(chunk.decode("ascii") if text else chunk)  # type: ignore[arg-type]
-
-
-def _formatted(blocks: list[np.ndarray]) -> list[bytes]:
-    """:func:`format_record_rows` of each block, in order; the second half on a helper thread.
-
-    numpy releases the GIL in the formatting's array operations, so on two cores the two
-    halves run at once (:func:`railride.threads.in_two_threads`).
-    """
-    half = len(blocks) // 2
-    if half == 0:
-        return [format_record_rows(block) for block in blocks]
-    first, second = threads.in_two_threads(
-        lambda: [format_record_rows(block) for block in blocks[:half]],
-        lambda: [format_record_rows(block) for block in blocks[half:]])
-    return first + second
 
 
 def write_record_csv(path: str | os.PathLike[str],

@@ -17,8 +17,7 @@ fs/2; :func:`simulate_axle_inputs` takes the axle inputs directly.
 Over a profile with ``elevation_and_slope_on_grid`` (a
 :class:`railride.track.profile.TrackProfile`) the inputs of the whole run, every axle at
 b_j + n·V/fs, come from one call (a chirp z-transform, exact phases); any other profile is
-evaluated chunk by chunk at the float64 positions. On two cores the ± systems advance on
-two threads (:mod:`railride.threads`; the same numbers to the bit).
+evaluated chunk by chunk at the float64 positions.
 
 Each system is integrated by :mod:`railride.timedomain.integrator`; the sizes
 (coordinates per system, inputs) are read from the model's matrices, and which coordinates
@@ -55,7 +54,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from railride import threads
 from railride import validation as check
 from railride.errors import AccuracyWarning, ParameterError
 from railride.frequency.geometric_filter import (
@@ -323,19 +321,14 @@ def _advance_channels(channels: list[Channel], eta: np.ndarray, eta_dot: np.ndar
                       sel: slice) -> list[np.ndarray]:
     """Advance every system over one chunk; the outputs in the systems' order.
 
-    The ± systems are independent: with two of them the second advances on a helper
-    thread (:func:`railride.threads.in_two_threads`); the caller adds the outputs in the
-    same order either way, so the sums are the same to the bit.
+    One thread: a helper thread for the second ± system was measured slower (the
+    recursion's steps are small, and the GIL changes hands at each).
     """
-    def advance(channel: Channel) -> np.ndarray:
-        recursion, signs, _, _ = channel
+    outputs = []
+    for recursion, signs, _, _ in channels:
         u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
-        return recursion.advance(u, ud, sel)
-
-    if len(channels) == 2:
-        return list(threads.in_two_threads(lambda: advance(channels[0]),
-                                           lambda: advance(channels[1])))
-    return [advance(channel) for channel in channels]
+        outputs.append(recursion.advance(u, ud, sel))
+    return outputs
 
 
 class _NoBar:
