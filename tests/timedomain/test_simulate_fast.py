@@ -164,4 +164,3 @@ def test_cli_parquet_equals_cli_csv_and_never_clobbers(tmp_path, capsys):
 def test_missing_speed_is_a_usage_error(capsys):
     assert main(["simulate", "--duration", "2", "-o", "-"]) == 2
     assert "--speed" in capsys.readouterr().err
-
