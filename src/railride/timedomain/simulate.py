@@ -14,6 +14,11 @@ from the equations of motion, not from differences. :func:`simulate` runs in fro
 equilibrium over :func:`default_run_in` and refuses a profile whose declared band reaches
 fs/2; :func:`simulate_axle_inputs` takes the axle inputs directly.
 
+Over a profile with ``elevation_and_slope_on_grid`` (a
+:class:`railride.track.profile.TrackProfile`) the inputs of the whole run, every axle at
+b_j + n·V/fs, come from one call (a chirp z-transform, exact phases); any other profile is
+evaluated chunk by chunk at the float64 positions.
+
 Each system is integrated by :mod:`railride.timedomain.integrator`; the sizes
 (coordinates per system, inputs) are read from the model's matrices, and which coordinates
 move the carbody, and how, from their names (:func:`carbody_participation`).
@@ -304,14 +309,26 @@ def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
             sel = slice(max(n_skip - k0, 0), k1 - k0)
             if hi > lo:
                 axle[:, lo:hi] = eta[:, sel]
-            for recursion, signs, _, _ in channels:
-                u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
-                y = recursion.advance(u, ud, sel)  # w, then ẅ, at the points
+            for y in _advance_channels(channels, eta, eta_dot, sel):  # w, then ẅ, at the points
                 if hi > lo:
                     disp[:, lo:hi] += y[:x_out.size]
                     acc[:, lo:hi] += y[x_out.size:]
             bar.update(k1 - k0)
     return axle, disp, acc
+
+
+def _advance_channels(channels: list[Channel], eta: np.ndarray, eta_dot: np.ndarray,
+                      sel: slice) -> list[np.ndarray]:
+    """Advance every system over one chunk; the outputs in the systems' order.
+
+    One thread: a helper thread for the second ± system was measured slower (the
+    recursion's steps are small, and the GIL changes hands at each).
+    """
+    outputs = []
+    for recursion, signs, _, _ in channels:
+        u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
+        outputs.append(recursion.advance(u, ud, sel))
+    return outputs
 
 
 class _NoBar:
@@ -447,7 +464,24 @@ def _run(model: VehicleModel, profile: TrackProfileLike, speed: float, n_out: in
     d = axle_positions(model.vehicle.carbody.bogie_semi_spacing,
                        model.vehicle.bogie.semi_wheelbase)
 
-    # A TrackProfile evaluates both at once, at about the cost of one.
+    # A TrackProfile evaluates both at once, at about the cost of one; on the run's grid
+    # of positions (every axle at b_j + n V/fs) all samples at once, by a chirp z-transform
+    on_grid = getattr(profile, "elevation_and_slope_on_grid", None)
+    if callable(on_grid):
+        n_total = n_run + n_out
+        starts = s0 - speed * (n_run / fs) + d
+        eta_raw, slope_raw = on_grid(starts, speed / fs, n_total)
+        eta_all = _check_profile_values("elevation", eta_raw, (d.size, n_total))
+        rate_all = _check_profile_values("slope", slope_raw, (d.size, n_total))
+        rate_all *= speed
+
+        def grid_inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
+            return eta_all[:, k0:k1], rate_all[:, k0:k1]
+
+        axle, disp, acc = _integrate(model, fs, n_total, n_run, grid_inputs, x_out, progress)
+        return SimulationResult(time_s=np.arange(n_out) / fs, speed_m_s=speed,
+                                axle_irregularity_m=axle, x_m=x_out, displacement_m=disp,
+                                acceleration_m_s2=acc, run_in_s=n_run / fs, profile=profile)
     both = getattr(profile, "elevation_and_slope", None)
 
     def inputs(k0: int, k1: int) -> tuple[np.ndarray, np.ndarray]:
