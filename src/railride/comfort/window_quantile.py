@@ -42,15 +42,20 @@ References
    Biometrika 48 (1961) 419-426.
 .. [8] F. E. Satterthwaite, "An approximate distribution of estimates of variance
    components", Biometrics Bulletin 2 (1946) 110-114.
+.. [9] R. A. Horn and C. R. Johnson, "Matrix Analysis", 2nd ed., Cambridge University
+   Press, 2013.
 """
 
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 from threadpoolctl import threadpool_limits
 
 from railride import validation
+from railride.comfort.band_limited_basis import REDUCED_MAX_NODES, band_limited_basis
 from railride.comfort.spectral import (
     check_probability,
     check_psd_grid,
@@ -89,8 +94,19 @@ _LUMP_MIN_DOF = 50.0
 content above the Nyström band is trusted whatever its share (error O(1/(B_eq·T))) [-]."""
 _CONTOUR_STEP = 0.1
 _CONTOUR_NODES = 200
+_CONTOUR_FIRST = 120
+"""Contour nodes evaluated for every spectrum; the others only where still needed [-]."""
+_CONTOUR_NEGLIGIBLE = 1e-18
+"""Integrand × weight, as a share of the tail probability, below which the last of the
+first nodes shows the rest of the contour to be negligible [-]."""
+_BISECTION_STEPS = 44
+"""Bisection steps of the saddle-point start (u = s·a_max to 2⁻⁴⁴ ≈ 6e-14; the exact
+inversion that follows is valid on any such contour, so the start only has to be close) [-]."""
 _BATCH_CHUNK = 32
 _SQRT_2PI = float(np.sqrt(2.0 * np.pi))
+_REDUCTION_RTOL = 1e-10
+"""Largest bound (2) of :mod:`railride.comfort.band_limited_basis` on the error of a
+leading eigenvalue, as a share of the trace, accepted from the reduced problem [-]."""
 _QUANTILE_CHUNK = 256
 """Spectra per contour-inversion batch: bounds its memory to about 40 MB [-]."""
 
@@ -180,20 +196,112 @@ def karhunen_loeve_eigenvalues(frequency_hz: ArrayLike, psd: ArrayLike, window_s
 
 
 # --------------------------------------------------------------------------- quantile
-def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
+EigenMethod = Literal["reduced", "eigvalsh"]
+"""How the engine gets the leading Nyström eigenvalues: "reduced" (the band-limited basis
+of :mod:`railride.comfort.band_limited_basis`, the default) or "eigvalsh" (every
+eigenvalue of both halves; the reference, today's method before issue 11)."""
+
+EIGEN_METHODS: tuple[str, ...] = ("reduced", "eigvalsh")
+
+
+def _full_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
+                  ) -> tuple[np.ndarray, ...]:
+    """Leading eigenvalues and the sums over the rest, from every eigenvalue (reference).
+
+    Returns (kept (..., k) [(m s⁻²)² s], Σ rest [(m s⁻²)² s], Σ rest² [(m s⁻²)⁴ s²],
+    Σ all² [(m s⁻²)⁴ s²], variance above f_L [(m s⁻²)²], ∫_{f>f_L} g² df
+    [(m s⁻²)⁴ Hz⁻¹]).
+    """
+    lam, var_high, sq_high = _nystrom(f, g, window_s, n_nodes)
+    k = min(_KEPT_EIGENVALUES, lam.shape[-1])
+    rest = lam[..., k:]
+    return (lam[..., :k], rest.sum(axis=-1), (rest**2).sum(axis=-1),
+            (lam**2).sum(axis=-1), var_high, sq_high)
+
+
+def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
+                     ) -> tuple[np.ndarray, ...]:
+    """The same as :func:`_full_summary`, from the band-limited reduction.
+
+    The leading eigenvalues are those of U_rᵀ P U_r and U_rᵀ M U_r (eq 1-2 of
+    :mod:`railride.comfort.band_limited_basis`); the sums over the rest come in closed form
+    from the lags, Σλ = tr(A) = n·h·R(0) and Σλ² = ‖A‖²_F = h²[n R(0)² + 2Σₖ(n − k)R(kh)²]
+    (the trace and Frobenius norm are invariant under the orthogonal split, [9, sect. 1.2,
+    2.5]), minus the kept ones. A spectrum whose bound (2) exceeds _REDUCTION_RTOL·tr(A) is
+    solved in full instead.
+    """
+    w = trapezoid_weights(f)
+    low = f <= n_nodes / (4.0 * window_s)
+    basis = band_limited_basis(f[low], w[low], window_s, n_nodes)
+    h = window_s / n_nodes
+    batch = g.shape[:-1]
+    g_low = g[..., low].reshape(int(np.prod(batch)), int(low.sum()))
+    k = min(_KEPT_EIGENVALUES, n_nodes)
+    kept = np.zeros((g_low.shape[0], k))
+    m = n_nodes // 2
+    i = np.arange(m)
+    toeplitz_index = np.abs(i[:, None] - i[None, :])              # A[:m, :m]
+    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]          # A[:m, m:]·J
+    mult = np.concatenate([[n_nodes], 2.0 * (n_nodes - np.arange(1, n_nodes))])
+    step = max(1, _BATCH_CHUNK * 128**2 // m**2)                 # bounded memory per chunk
+    with threadpool_limits(1, user_api="blas"):
+        # h·R(kh) per spectrum, (spectra, n): one 2-D product on one thread (deterministic)
+        flat = h * ((g_low * w[low]) @ basis.cos_lags)
+        trace = n_nodes * flat[:, 0]
+        sum_sq = flat**2 @ mult
+        bound = np.zeros(g_low.shape[0])
+        for tail in (basis.even_tail, basis.odd_tail):
+            gnu = g_low @ tail
+            bound = np.maximum(bound, np.sqrt(np.clip(trace, 0.0, None) * gnu) + gnu)
+        for start in range(0, flat.shape[0], step):
+            # the halves laid out (row, column, spectrum): U_rᵀ·P and (U_rᵀP)·U_r are then
+            # two wide 2-D products instead of one small product per spectrum
+            lags = np.ascontiguousarray(flat[start : start + step].T)
+            count = lags.shape[1]
+            toeplitz, hankel = lags[toeplitz_index], lags[hankel_index]
+            parts = []
+            for half, ut in ((toeplitz + hankel, basis.even_t), (toeplitz - hankel, basis.odd_t)):
+                r = ut.shape[0]
+                if r:
+                    y = (ut @ half.reshape(m, m * count)).reshape(r, m, count)
+                    z = ut @ np.ascontiguousarray(y.transpose(1, 0, 2)).reshape(m, r * count)
+                    parts.append(np.linalg.eigvalsh(z.reshape(r, r, count).transpose(2, 1, 0)))
+            lam = -np.sort(-np.clip(np.concatenate(parts, axis=-1), 0.0, None), axis=-1)
+            top = min(k, lam.shape[-1])
+            kept[start : start + step, :top] = lam[:, :top]
+    var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
+    sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
+    loose = np.flatnonzero(bound > _REDUCTION_RTOL * trace)
+    summary = [kept, np.clip(trace - kept.sum(axis=-1), 0.0, None),
+               np.clip(sum_sq - (kept**2).sum(axis=-1), 0.0, None), sum_sq]
+    if loose.size:   # the basis does not capture these spectra well enough: solve in full
+        full = _full_summary(f, g.reshape(-1, g.shape[-1])[loose], window_s, n_nodes)
+        for part, value in zip(summary, full[:4], strict=True):
+            part[loose] = value
+    return (summary[0].reshape(*batch, k), *(part.reshape(batch) for part in summary[1:]),
+            var_high, sq_high)
+
+
+def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int,
+                  method: EigenMethod = "reduced"
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Terms of m: weights aₖ = 2λₖ/T and powers pₖ of (1 − aₖs)^(−pₖ), plus a shift.
 
     The last column is the gamma variable lumping the small eigenvalues and the band above
     the Nyström limit (shape p = μ²/v, scale a = v/μ; the first two cumulants are exact).
     """
+    def summary(n: int) -> tuple[np.ndarray, ...]:
+        if method == "reduced" and n <= REDUCED_MAX_NODES and f[0] <= n / (4.0 * window_s):
+            return _reduced_summary(f, g, window_s, n)
+        return _full_summary(f, g, window_s, n)
+
     n_nodes = _choose_nodes(f, g, window_s, max_nodes)
-    lam, var_high, sq_high = _nystrom(f, g, window_s, n_nodes)
-    if not np.all(_lump_trusted(lam, var_high, sq_high, window_s)):
+    kept, rest, rest_sq, sum_sq, var_high, sq_high = summary(n_nodes)
+    if not np.all(_lump_trusted(sum_sq, var_high, sq_high, window_s)):
         # narrow-band content above n/(4T): resolve it with more nodes instead of lumping
         n_nodes = max(n_nodes, _choose_nodes(f, g, window_s, HARD_MAX_NODES))
-        lam, var_high, sq_high = _nystrom(f, g, window_s, n_nodes)
-        bad = ~_lump_trusted(lam, var_high, sq_high, window_s)
+        kept, rest, rest_sq, sum_sq, var_high, sq_high = summary(n_nodes)
+        bad = ~_lump_trusted(sum_sq, var_high, sq_high, window_s)
         if np.any(bad):
             share = float(np.max(var_high[bad] / (g[bad] @ trapezoid_weights(f))))
             raise ParameterError(
@@ -202,10 +310,8 @@ def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
                 f"engine ({HARD_MAX_NODES} Nyström nodes for a {window_s:g} s window); "
                 f"expected a band whose upper limit is at most "
                 f"{HARD_MAX_NODES / (4.0 * window_s):.4g} Hz")
-    k = min(_KEPT_EIGENVALUES, lam.shape[-1])
-    kept, rest = lam[..., :k], lam[..., k:]
-    mu = rest.sum(axis=-1) / window_s + var_high
-    var = 2.0 * (rest**2).sum(axis=-1) / window_s**2 + sq_high / window_s
+    mu = rest / window_s + var_high
+    var = 2.0 * rest_sq / window_s**2 + sq_high / window_s
     ok = (mu > 0.0) & (var > 1e-300)
     shape = np.where(ok, mu**2 / np.where(ok, var, 1.0), 0.0)
     scale = np.where(ok, var / np.where(ok, mu, 1.0), 0.0)
@@ -215,7 +321,7 @@ def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int
     return a, p, shift
 
 
-def _lump_trusted(lam: np.ndarray, var_high: np.ndarray, sq_high: np.ndarray,
+def _lump_trusted(sum_sq: np.ndarray, var_high: np.ndarray, sq_high: np.ndarray,
                   window_s: float) -> np.ndarray:
     """Whether the broad-band model of the content above the Nyström band can be trusted.
 
@@ -223,10 +329,10 @@ def _lump_trusted(lam: np.ndarray, var_high: np.ndarray, sq_high: np.ndarray,
     an equivalent bandwidth B_eq = (∫G df)²/∫G² df ≫ 1/T; for B_eq·T ≲ 1 the true variance
     is ≈ (∫G df)² (a nearly deterministic window RMS) and the model is wrong by the factor
     1/(B_eq·T). Trusted where B_eq·T >= _LUMP_MIN_DOF or that term carries at most
-    _LUMP_VARIANCE_SHARE of var[m].
+    _LUMP_VARIANCE_SHARE of var[m]; ``sum_sq`` is Σλₖ² over the Nyström eigenvalues.
     """
     lumped = sq_high / window_s
-    resolved = 2.0 * (lam**2).sum(axis=-1) / window_s**2
+    resolved = 2.0 * sum_sq / window_s**2
     with np.errstate(divide="ignore", invalid="ignore"):
         dof = np.where(sq_high > 0.0, var_high**2 / np.where(sq_high > 0.0, sq_high, 1.0)
                        * window_s, np.inf)
@@ -257,6 +363,16 @@ def _lugannani_rice_tail(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> np.ndar
         return special.ndtr(-w) + pdf * (1.0 / v - 1.0 / w)
 
 
+def _log_mgf(s: np.ndarray, a: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The log-MGF log M(s) = −Σ p log(1 − a s) at complex s (..., nt), terms (..., j)."""
+    # the complex log as log|z| + i·arg z of z = 1 − a s (real logs and arctan2: the same
+    # value to rounding, 3-4 times faster than numpy's complex log)
+    re = 1.0 - a[..., None, :] * s.real[..., None]
+    im = -a[..., None, :] * s.imag[..., None]
+    return -(np.einsum("...j,...tj->...t", 0.5 * p, np.log(re * re + im * im))
+             + 1j * np.einsum("...j,...tj->...t", p, np.arctan2(im, re)))
+
+
 def quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) -> np.ndarray:
     """Quantile of Σ aⱼ·Γⱼ, Γⱼ ~ Gamma(shape pⱼ, scale 1) independent, batch (...).
 
@@ -267,7 +383,7 @@ def quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) ->
     # 1. Saddle-point (Lugannani-Rice) solve for s in (0, 1/a_max) by bisection on u = s·a_max.
     lo = np.zeros(a_max.shape)
     hi = np.ones(a_max.shape)
-    for _ in range(60):
+    for _ in range(_BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
         above = _lugannani_rice_tail(mid / a_max, a, p) > tail
         lo = np.where(above, mid, lo)
@@ -284,16 +400,23 @@ def quadratic_form_quantile(a: np.ndarray, p: np.ndarray, probability: float) ->
     t = tau0[..., None] * (_CONTOUR_STEP * np.arange(_CONTOUR_NODES))     # (..., nt)
     s = c[..., None] + kappa[..., None] * t**2 + 1j * t
     ds = 2.0 * kappa[..., None] * t + 1j
-    # log M(s) = −Σ p log(1 − a s), with the complex log as log|z| + i·arg z of z = 1 − a s
-    # (real logs and arctan2: the same value to rounding, 3-4 times faster than numpy's
-    # complex log, which was most of the cost of the whole quantile)
-    re = 1.0 - a[..., None, :] * s.real[..., None]
-    im = -a[..., None, :] * s.imag[..., None]
-    log_m = -(np.einsum("...j,...tj->...t", 0.5 * p, np.log(re * re + im * im))
-              + 1j * np.einsum("...j,...tj->...t", p, np.arctan2(im, re)))
-    del re, im
+    # log M(s) on the first _CONTOUR_FIRST nodes; the rest only for the spectra whose
+    # integrand has not yet decayed below _CONTOUR_NEGLIGIBLE of the tail probability there
+    # (measured: never beyond node 112 over 9000 spectra of three vehicles, so the tail of
+    # the 200 nodes is mostly exp(−40) or less and is skipped)
+    first = min(_CONTOUR_FIRST, _CONTOUR_NODES)
+    log_m = np.zeros(s.shape, dtype=complex)
+    log_m[..., :first] = _log_mgf(s[..., :first], a, p)
     weight = np.full(t.shape, _CONTOUR_STEP) * tau0[..., None] / np.pi
     weight[..., 0] *= 0.5
+    end = slice(first - 8, first)
+    size = np.abs(np.exp(log_m[..., end] - s[..., end] * x[..., None]) * ds[..., end]
+                  / s[..., end]) * weight[..., end]
+    more = size.max(axis=-1, initial=0.0) > _CONTOUR_NEGLIGIBLE * tail
+    if first < _CONTOUR_NODES:
+        if np.any(more):
+            log_m[more, first:] = _log_mgf(s[more, first:], a[more], p[more])
+        weight[~more, first:] = 0.0
     for _ in range(3):
         e = np.exp(log_m - s * x[..., None]) * ds
         sf = ((e / s).imag * weight).sum(axis=-1)
@@ -328,6 +451,15 @@ def window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window
     numpy.ndarray
         The quantile of the window RMS, shape (...) [m s⁻²]; 0 where the variance is 0.
     """
+    return _window_rms_quantile(frequency_hz, weighted_psd, window_s, probability, max_nodes)
+
+
+def _window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window_s: float,
+                         probability: float, max_nodes: int = MAX_NODES,
+                         method: EigenMethod = "reduced") -> np.ndarray:
+    """:func:`window_rms_quantile` with a choice of eigenvalue method (tests, reference)."""
+    if method not in EIGEN_METHODS:
+        raise validation.error("method", method, "one of " + ", ".join(map(repr, EIGEN_METHODS)))
     f, g = check_psd_grid(frequency_hz, weighted_psd)
     t, prob = check_window_s(window_s), check_probability(probability)
     var = g @ trapezoid_weights(f)
@@ -336,7 +468,7 @@ def window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window
     if np.any(live):
         if int(max_nodes) != max_nodes or max_nodes < MIN_NODES:
             raise validation.error("max_nodes", max_nodes, f"an integer >= {MIN_NODES}")
-        a, p, shift = _lumped_terms(f, g[live], t, int(max_nodes))
+        a, p, shift = _lumped_terms(f, g[live], t, int(max_nodes), method)
         q = np.empty(shift.shape)
         # the contour inversion holds (spectra, nodes, terms) complex arrays: bounded chunks
         for start in range(0, q.size, _QUANTILE_CHUNK):
