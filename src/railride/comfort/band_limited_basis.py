@@ -45,14 +45,17 @@ import numpy as np
 
 __all__ = ["BASIS_RTOL", "REDUCED_MAX_NODES", "BandLimitedBasis", "band_limited_basis"]
 
-BASIS_RTOL = 1e-12
+BASIS_RTOL = 1e-6
 """Singular values of C and S below this share of the largest are dropped [-]."""
 
-REDUCED_MAX_NODES = 512
-"""Largest Nyström size with a cached basis (the SVD of an n/2 × n_freq matrix per grid,
-and the cache's memory, grow with n; larger sizes are solved in full) [-]."""
+REDUCED_MAX_NODES = 256
+"""Largest Nyström size with a cached basis: its projected lag matrices take
+n·r(r + 1) doubles, 11 MB at n = 256 (r = 72), growing as n³; larger sizes, which the
+engine only uses for narrow-band content above n/(4T), are solved in full [-]."""
 
-_CACHE_SIZE = 8
+_CACHE_SIZE = 4
+"""Grids kept (a comfort map uses up to four quadrature levels) [-]."""
+_LAG_CHUNK = 32
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,13 @@ class BandLimitedBasis:
         frequencies, bounds the dropped part [-].
     odd_tail : numpy.ndarray
         The same for S, shape (n_low,) [-].
+    even_lags : numpy.ndarray
+        U_rᵀ(E_k + F_k)U_r for each lag k = 0..n−1, packed as the lower triangle
+        (numpy.tril_indices(r_even) order), shape (n, r_even(r_even + 1)/2), with
+        E_k = [|a − b| = k] and F_k = [a + b = n − 1 − k] the Toeplitz and Hankel patterns
+        of the even half: U_rᵀPU_r = Σₖ h·R(kh)·(this row k), a single product per batch [-].
+    odd_lags : numpy.ndarray
+        The same with E_k − F_k (the odd half M), shape (n, r_odd(r_odd + 1)/2) [-].
     """
 
     n_nodes: int
@@ -86,6 +96,8 @@ class BandLimitedBasis:
     odd_t: np.ndarray
     even_tail: np.ndarray
     odd_tail: np.ndarray
+    even_lags: np.ndarray
+    odd_lags: np.ndarray
 
 
 def _truncated(factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -102,6 +114,21 @@ def _truncated(factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.ascontiguousarray(u[:, :r].T), tail
 
 
+def _lag_matrices(ut: np.ndarray, n_nodes: int, sign: float) -> np.ndarray:
+    """The packed U_rᵀ(E_k ± F_k)U_r for every lag k (see BandLimitedBasis.even_lags)."""
+    m = n_nodes // 2
+    i = np.arange(m)
+    toeplitz_index = np.abs(i[:, None] - i[None, :])
+    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]
+    lower = np.tril_indices(ut.shape[0])
+    out = np.empty((n_nodes, lower[0].size))
+    for start in range(0, n_nodes, _LAG_CHUNK):
+        k = np.arange(start, min(start + _LAG_CHUNK, n_nodes))[:, None, None]
+        pattern = (toeplitz_index == k) + sign * (hankel_index == k)     # (lags, m, m)
+        out[k[:, 0, 0]] = ((ut @ pattern) @ ut.T)[:, lower[0], lower[1]]
+    return out
+
+
 @lru_cache(maxsize=_CACHE_SIZE)
 def _cached(n_nodes: int, window_s: float, f_bytes: bytes, w_bytes: bytes
             ) -> BandLimitedBasis:
@@ -114,9 +141,12 @@ def _cached(n_nodes: int, window_s: float, f_bytes: bytes, w_bytes: bytes
     even, even_tail = _truncated(np.cos(phase) * scale)
     odd, odd_tail = _truncated(np.sin(phase) * scale)
     cos_lags = np.cos(2.0 * np.pi * np.outer(f, h * np.arange(n_nodes)))
-    for a in (cos_lags, even, odd, even_tail, odd_tail):
+    even_lags = _lag_matrices(even, n_nodes, 1.0)
+    odd_lags = _lag_matrices(odd, n_nodes, -1.0)
+    for a in (cos_lags, even, odd, even_tail, odd_tail, even_lags, odd_lags):
         a.setflags(write=False)
-    return BandLimitedBasis(n_nodes, window_s, cos_lags, even, odd, even_tail, odd_tail)
+    return BandLimitedBasis(n_nodes, window_s, cos_lags, even, odd, even_tail, odd_tail,
+                            even_lags, odd_lags)
 
 
 def band_limited_basis(frequency_hz: np.ndarray, weights_hz: np.ndarray, window_s: float,

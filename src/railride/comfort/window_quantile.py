@@ -44,6 +44,8 @@ References
    components", Biometrics Bulletin 2 (1946) 110-114.
 .. [9] R. A. Horn and C. R. Johnson, "Matrix Analysis", 2nd ed., Cambridge University
    Press, 2013.
+.. [10] C.-K. Li and R.-C. Li, "A note on eigenvalues of perturbed Hermitian matrices",
+   Linear Algebra Appl. 395 (2005) 183-190.
 """
 
 from __future__ import annotations
@@ -107,6 +109,8 @@ _SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 _REDUCTION_RTOL = 1e-10
 """Largest bound (2) of :mod:`railride.comfort.band_limited_basis` on the error of a
 leading eigenvalue, as a share of the trace, accepted from the reduced problem [-]."""
+_REDUCED_CHUNK = 256
+"""Spectra per reduced eigenvalue batch (its r × r matrices: 10 MB at r = 72) [-]."""
 _QUANTILE_CHUNK = 256
 """Spectra per contour-inversion batch: bounds its memory to about 40 MB [-]."""
 
@@ -238,39 +242,39 @@ def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
     g_low = g[..., low].reshape(int(np.prod(batch)), int(low.sum()))
     k = min(_KEPT_EIGENVALUES, n_nodes)
     kept = np.zeros((g_low.shape[0], k))
-    m = n_nodes // 2
-    i = np.arange(m)
-    toeplitz_index = np.abs(i[:, None] - i[None, :])              # A[:m, :m]
-    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]          # A[:m, m:]·J
     mult = np.concatenate([[n_nodes], 2.0 * (n_nodes - np.arange(1, n_nodes))])
-    step = max(1, _BATCH_CHUNK * 128**2 // m**2)                 # bounded memory per chunk
     with threadpool_limits(1, user_api="blas"):
         # h·R(kh) per spectrum, (spectra, n): one 2-D product on one thread (deterministic)
         flat = h * ((g_low * w[low]) @ basis.cos_lags)
         trace = n_nodes * flat[:, 0]
         sum_sq = flat**2 @ mult
-        bound = np.zeros(g_low.shape[0])
-        for tail in (basis.even_tail, basis.odd_tail):
-            gnu = g_low @ tail
-            bound = np.maximum(bound, np.sqrt(np.clip(trace, 0.0, None) * gnu) + gnu)
-        for start in range(0, flat.shape[0], step):
-            # the halves laid out (row, column, spectrum): U_rᵀ·P and (U_rᵀP)·U_r are then
-            # two wide 2-D products instead of one small product per spectrum
-            lags = np.ascontiguousarray(flat[start : start + step].T)
-            count = lags.shape[1]
-            toeplitz, hankel = lags[toeplitz_index], lags[hankel_index]
+        # G·ν of (2) per half: ‖F‖ <= G·ν and ‖E‖² <= tr(A)·G·ν
+        gnu = np.maximum(g_low @ basis.even_tail, g_low @ basis.odd_tail)
+        for start in range(0, flat.shape[0], _REDUCED_CHUNK):
+            chunk = flat[start : start + _REDUCED_CHUNK]
             parts = []
-            for half, ut in ((toeplitz + hankel, basis.even_t), (toeplitz - hankel, basis.odd_t)):
+            for lag_matrices, ut in ((basis.even_lags, basis.even_t),
+                                     (basis.odd_lags, basis.odd_t)):
                 r = ut.shape[0]
                 if r:
-                    y = (ut @ half.reshape(m, m * count)).reshape(r, m, count)
-                    z = ut @ np.ascontiguousarray(y.transpose(1, 0, 2)).reshape(m, r * count)
-                    parts.append(np.linalg.eigvalsh(z.reshape(r, r, count).transpose(2, 1, 0)))
+                    # U_rᵀ(P or M)U_r = Σₖ h·R(kh)·U_rᵀ(E_k ± F_k)U_r: one product; only the
+                    # lower triangle is filled, the one eigvalsh reads (UPLO="L")
+                    reduced = np.zeros((chunk.shape[0], r, r))
+                    lower = np.tril_indices(r)
+                    reduced[:, lower[0], lower[1]] = chunk @ lag_matrices
+                    parts.append(np.linalg.eigvalsh(reduced, UPLO="L"))
             lam = -np.sort(-np.clip(np.concatenate(parts, axis=-1), 0.0, None), axis=-1)
             top = min(k, lam.shape[-1])
-            kept[start : start + step, :top] = lam[:, :top]
+            kept[start : start + _REDUCED_CHUNK, :top] = lam[:, :top]
     var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
     sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
+    # error of the kept eigenvalues: Weyl, ‖E‖ + ‖F‖ (eq 2 of band_limited_basis), or the
+    # quadratic residual bound ‖E‖²/η of [10] where the smallest kept Ritz value θ_k clears
+    # the dropped block's spectrum (η >= θ_k − ‖F‖ > 0)
+    e_sq = np.clip(trace, 0.0, None) * gnu
+    gap = kept[:, -1] - gnu
+    bound = np.where(gap > 0.0, np.minimum(np.sqrt(e_sq) + gnu, e_sq / np.where(
+        gap > 0.0, gap, 1.0)), np.sqrt(e_sq) + gnu)
     loose = np.flatnonzero(bound > _REDUCTION_RTOL * trace)
     summary = [kept, np.clip(trace - kept.sum(axis=-1), 0.0, None),
                np.clip(sum_sq - (kept**2).sum(axis=-1), 0.0, None), sum_sq]
