@@ -268,14 +268,7 @@ def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
             kept[start : start + _REDUCED_CHUNK, :top] = lam[:, :top]
     var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
     sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
-    # error of the kept eigenvalues: Weyl, ‖E‖ + ‖F‖ (eq 2 of band_limited_basis), or the
-    # quadratic residual bound ‖E‖²/η of [10] where the smallest kept Ritz value θ_k clears
-    # the dropped block's spectrum (η >= θ_k − ‖F‖ > 0)
-    e_sq = np.clip(trace, 0.0, None) * gnu
-    gap = kept[:, -1] - gnu
-    bound = np.where(gap > 0.0, np.minimum(np.sqrt(e_sq) + gnu, e_sq / np.where(
-        gap > 0.0, gap, 1.0)), np.sqrt(e_sq) + gnu)
-    loose = np.flatnonzero(bound > _REDUCTION_RTOL * trace)
+    loose = np.flatnonzero(_reduction_bound(trace, gnu, kept[:, -1]) > _REDUCTION_RTOL * trace)
     summary = [kept, np.clip(trace - kept.sum(axis=-1), 0.0, None),
                np.clip(sum_sq - (kept**2).sum(axis=-1), 0.0, None), sum_sq]
     if loose.size:   # the basis does not capture these spectra well enough: solve in full
@@ -284,6 +277,22 @@ def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
             part[loose] = value
     return (summary[0].reshape(*batch, k), *(part.reshape(batch) for part in summary[1:]),
             var_high, sq_high)
+
+
+def _reduction_bound(trace: np.ndarray, gnu: np.ndarray, theta_k: np.ndarray) -> np.ndarray:
+    """Bound on the error of every kept eigenvalue of the reduced problem [(m s⁻²)² s].
+
+    Weyl's ‖E‖ + ‖F‖ of eq (2) of :mod:`railride.comfort.band_limited_basis`, or, where
+    the smallest kept Ritz value θ_k clears the dropped block's spectrum (η >= θ_k − ‖F‖ >
+    0), the quadratic bound ‖E‖²/η of [10], whichever is smaller; ‖E‖² <= tr(A)·G·ν and
+    ‖F‖ <= G·ν. ``trace`` is tr(A), ``gnu`` the larger G·ν of the two halves, ``theta_k``
+    the smallest kept Ritz value, all [(m s⁻²)² s].
+    """
+    e_sq = np.clip(trace, 0.0, None) * gnu
+    linear = np.sqrt(e_sq) + gnu
+    gap = theta_k - gnu
+    quadratic = np.where(gap > 0.0, e_sq / np.where(gap > 0.0, gap, 1.0), np.inf)
+    return np.minimum(linear, quadratic)
 
 
 def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int,
