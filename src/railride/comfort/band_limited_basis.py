@@ -14,8 +14,9 @@ expands by cos(a − b) ± cos(a + b) = 2 cos a cos b, 2 sin a sin b (a = 2πfu�
 b = 2πfuⱼ). The factors C and S depend on the grid only, not on the spectrum G. Their
 columns are sequences band-limited to f_L over the window T, so their singular values
 fall off a cliff after about the Shannon number 2f_L·T = n/2 shared by the two parities,
-m/2 each (the prolate spheroidal behaviour [1]): for n = 256 and T = 5 s, 78 of the 128
-singular values of either factor exceed 10⁻¹² of the largest. With the thin SVD
+m/2 each (the prolate spheroidal behaviour [1]): for n = 256 and T = 5 s, 72 of the 128
+singular values of either factor exceed 10⁻⁶ of the largest, 74 exceed 10⁻⁸ and 78
+exceed 10⁻¹². With the thin SVD
 C = U Σ Wᵀ and its first r columns U_r, the r × r matrix U_rᵀ P U_r has the same leading
 eigenvalues as P to within
 
@@ -24,9 +25,11 @@ eigenvalues as P to within
 by Weyl's inequality [2, sect. 4.3] applied to Uᵀ P U = [[U_rᵀPU_r, E], [Eᵀ, F]] with
 ‖E‖ ≤ ‖G^½WΣ_r‖·‖G^½W_⊥Σ_⊥‖ ≤ sqrt(λ₁)·sqrt(G·ν), ‖F‖ ≤ G·ν and λ₁ ≤ tr(A) (A the whole
 Nyström matrix, tr(A) = tr(P) + tr(M)); the Ritz values are moreover lower bounds of the
-leading eigenvalues (Cauchy interlacing, [2, sect. 4.3]). This module builds U_r and ν
-once per (grid, n, T) and caches them; the engine computes the bound (2) per spectrum and
-solves the few spectra where it is not small enough in full.
+leading eigenvalues (Cauchy interlacing, [2, sect. 4.3]). This module builds U_r once per
+(n, T) and ν once per grid, and caches them; the engine computes the bound (2) per spectrum and
+solves the few spectra where it is not small enough in full. U_r depends only on (n, T) — it
+spans the band-limited sequences whatever the grid — and is computed once on a reference
+grid; ν is evaluated on each caller's grid.
 
 References
 ----------
@@ -42,11 +45,15 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 __all__ = ["BASIS_RTOL", "REDUCED_MAX_NODES", "BandLimitedBasis", "band_limited_basis"]
 
 BASIS_RTOL = 1e-6
-"""Singular values of C and S below this share of the largest are dropped [-]."""
+"""Singular values of C and S below this share of the largest are dropped [-]: r = 72 of
+128 at n = 256, T = 5 s; the dropped block's coupling is then ~10⁻⁶ and enters the kept
+eigenvalues quadratically (``_reduction_bound`` of :mod:`railride.comfort.window_quantile`);
+their error is measured at 1e-15 of the trace."""
 
 REDUCED_MAX_NODES = 256
 """Largest Nyström size with a cached basis: its projected lag matrices take
@@ -54,8 +61,9 @@ n·r(r + 1) doubles, 11 MB at n = 256 (r = 72), growing as n³; larger sizes, wh
 engine only uses for narrow-band content above n/(4T), are solved in full [-]."""
 
 _CACHE_SIZE = 4
-"""Grids kept (a comfort map uses up to four quadrature levels) [-]."""
-_LAG_CHUNK = 32
+"""Grids (and Nyström sizes) kept: a comfort map uses up to four quadrature levels [-]."""
+_REFERENCE_POINTS = 1025
+"""Trapezoid points on [0, f_L] of the reference grid the basis U_r is computed on [-]."""
 
 
 @dataclass(frozen=True)
@@ -100,33 +108,79 @@ class BandLimitedBasis:
     odd_lags: np.ndarray
 
 
-def _truncated(factor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """U_rᵀ and ν of (2) for one factor of (1).
+def _factor(f: np.ndarray, w: np.ndarray, window_s: float, n_nodes: int,
+            parity: str) -> np.ndarray:
+    """C (parity "even") or S ("odd") of eq (1) on the grid f with weights w."""
+    h = window_s / n_nodes
+    u = (np.arange(n_nodes // 2) + 0.5) * h - window_s / 2.0      # node offsets uᵢ [s]
+    phase = 2.0 * np.pi * np.outer(u, f)
+    return (np.cos(phase) if parity == "even" else np.sin(phase)) * np.sqrt(2.0 * h * w)
 
-    r is the number of singular values above BASIS_RTOL of the largest, rounded up to a
-    multiple of 8 (the products with U_r run at their full speed for such widths, measured
-    1.8 times faster at 80 than at 78 columns; the extra columns only make (2) smaller).
-    """
-    u, s, vt = np.linalg.svd(factor, full_matrices=False)
+
+def _leading_left_vectors(factor: np.ndarray) -> np.ndarray:
+    """U_rᵀ of a factor: r the number of singular values above BASIS_RTOL of the largest."""
+    with threadpool_limits(1, user_api="blas"):   # threads: up to 20 times the CPU (measured)
+        u, s, _ = np.linalg.svd(factor, full_matrices=False)
     r = int(np.count_nonzero(s > BASIS_RTOL * s[0])) if s.size and s[0] > 0.0 else 0
-    r = min(-(-r // 8) * 8, s.size)
-    tail = ((s[r:, None] * vt[r:]) ** 2).sum(axis=0)
-    return np.ascontiguousarray(u[:, :r].T), tail
+    return np.ascontiguousarray(u[:, :r].T)
 
 
 def _lag_matrices(ut: np.ndarray, n_nodes: int, sign: float) -> np.ndarray:
-    """The packed U_rᵀ(E_k ± F_k)U_r for every lag k (see BandLimitedBasis.even_lags)."""
+    """The packed U_rᵀ(E_k ± F_k)U_r for every lag k (see BandLimitedBasis.even_lags).
+
+    With uₐ the rows of U_r: U_rᵀE_kU_r = Σ_{|a−b|=k} uₐu_bᵀ = D_k + D_kᵀ (D_0 = U_rᵀU_r / 2),
+    D_k = U_r[:m−k]ᵀU_r[k:], and U_rᵀF_kU_r = Σ_{a+b=n−1−k} uₐu_bᵀ, the same shifted products
+    with the rows of U_r reversed: one small product per lag, no m × m pattern formed.
+    """
     m = n_nodes // 2
-    i = np.arange(m)
-    toeplitz_index = np.abs(i[:, None] - i[None, :])
-    hankel_index = (2 * m - 1) - i[:, None] - i[None, :]
+    u = ut.T                                                      # (m, r)
+    v = u[::-1]
     lower = np.tril_indices(ut.shape[0])
     out = np.empty((n_nodes, lower[0].size))
-    for start in range(0, n_nodes, _LAG_CHUNK):
-        k = np.arange(start, min(start + _LAG_CHUNK, n_nodes))[:, None, None]
-        pattern = (toeplitz_index == k) + sign * (hankel_index == k)     # (lags, m, m)
-        out[k[:, 0, 0]] = ((ut @ pattern) @ ut.T)[:, lower[0], lower[1]]
+    with threadpool_limits(1, user_api="blas"):
+        for k in range(n_nodes):
+            if k < m:
+                d = u[: m - k].T @ u[k:]
+                total = d + d.T if k else d + d.T - np.diag(np.diag(d))
+            else:
+                total = np.zeros((ut.shape[0], ut.shape[0]))
+            shift = k - m                                          # Hankel: b = n − 1 − k − a
+            if shift >= 0:
+                total += sign * (u[: m - shift].T @ v[shift:])
+            elif shift > -m:
+                total += sign * (u[-shift:].T @ v[: m + shift])
+            out[k] = total[lower]
     return out
+
+
+@lru_cache(maxsize=_CACHE_SIZE)
+def _projections(n_nodes: int, window_s: float
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """U_rᵀ and the packed lag matrices of both halves for one (n, T), any grid.
+
+    U_r spans the band-limited sequences up to f_L = n/(4T) whatever the grid that samples
+    the band, so it is taken from a fixed reference grid (_REFERENCE_POINTS trapezoid
+    points on [0, f_L]); the bound (2) is then evaluated on the caller's own grid, with
+    νⱼ = ‖(I − U_rU_rᵀ)cⱼ‖² for its columns cⱼ (the same ν as from that grid's own SVD when
+    U_r is its own leading subspace, and a valid bound for any orthonormal U_r).
+    """
+    f_low = n_nodes / (4.0 * window_s)
+    f = np.linspace(0.0, f_low, _REFERENCE_POINTS)
+    w = np.full(f.size, f[1] - f[0])
+    w[[0, -1]] *= 0.5
+    even = _leading_left_vectors(_factor(f, w, window_s, n_nodes, "even"))
+    odd = _leading_left_vectors(_factor(f, w, window_s, n_nodes, "odd"))
+    out = (even, odd, _lag_matrices(even, n_nodes, 1.0), _lag_matrices(odd, n_nodes, -1.0))
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def _outside(ut: np.ndarray, factor: np.ndarray) -> np.ndarray:
+    """νⱼ = ‖(I − U_rU_rᵀ)cⱼ‖², per column of the factor (shape (n_low,)) [-]."""
+    with threadpool_limits(1, user_api="blas"):
+        residual = factor - ut.T @ (ut @ factor)
+    return (residual**2).sum(axis=0)
 
 
 @lru_cache(maxsize=_CACHE_SIZE)
@@ -134,16 +188,12 @@ def _cached(n_nodes: int, window_s: float, f_bytes: bytes, w_bytes: bytes
             ) -> BandLimitedBasis:
     f = np.frombuffer(f_bytes)
     w = np.frombuffer(w_bytes)
+    even, odd, even_lags, odd_lags = _projections(n_nodes, window_s)
+    even_tail = _outside(even, _factor(f, w, window_s, n_nodes, "even"))
+    odd_tail = _outside(odd, _factor(f, w, window_s, n_nodes, "odd"))
     h = window_s / n_nodes
-    u = (np.arange(n_nodes // 2) + 0.5) * h - window_s / 2.0      # node offsets uᵢ [s]
-    phase = 2.0 * np.pi * np.outer(u, f)
-    scale = np.sqrt(2.0 * h * w)
-    even, even_tail = _truncated(np.cos(phase) * scale)
-    odd, odd_tail = _truncated(np.sin(phase) * scale)
     cos_lags = np.cos(2.0 * np.pi * np.outer(f, h * np.arange(n_nodes)))
-    even_lags = _lag_matrices(even, n_nodes, 1.0)
-    odd_lags = _lag_matrices(odd, n_nodes, -1.0)
-    for a in (cos_lags, even, odd, even_tail, odd_tail, even_lags, odd_lags):
+    for a in (cos_lags, even_tail, odd_tail):
         a.setflags(write=False)
     return BandLimitedBasis(n_nodes, window_s, cos_lags, even, odd, even_tail, odd_tail,
                             even_lags, odd_lags)

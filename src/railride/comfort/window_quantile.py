@@ -17,7 +17,11 @@ zero-mean Gaussian process y with one-sided PSD G gives the window mean square
 m = (1/T)∫₀^T y² dt = Σₖ (λₖ/T) ξₖ², ξₖ iid N(0, 1), with λₖ the eigenvalues of the
 covariance operator on [0, T]; the EN 12299 a_P95 is sqrt(q₀.₉₅(m)). The eigenvalues come
 from a Nyström discretisation (two half-size symmetric problems, by centrosymmetry) of
-the part of G below n/(4T); the largest 40 are kept and the rest, with any content above
+the part of G below n/(4T); the largest 40 are kept, taken from the projections of the two
+halves on a cached band-limited basis with an a-posteriori error bound checked per spectrum
+(:mod:`railride.comfort.band_limited_basis`; the full eigen-decomposition where the bound
+is not met, and as the reference ``method="eigvalsh"``), and the rest, whose sums come in
+closed form from the trace and Frobenius norm [9], with any content above
 the Nyström band, lumped into one moment-matched gamma term (that content's variance is
 taken as broad band, ∫G²df/T; where it is narrow, B_eq·T < 50, and matters, more than 1 %
 of var[m], the Nyström size grows instead, up to :data:`HARD_MAX_NODES`, and beyond that
