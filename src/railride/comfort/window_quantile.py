@@ -113,8 +113,8 @@ _SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 _REDUCTION_RTOL = 1e-10
 """Largest bound (2) of :mod:`railride.comfort.band_limited_basis` on the error of a
 leading eigenvalue, as a share of the trace, accepted from the reduced problem [-]."""
-_REDUCED_CHUNK = 256
-"""Spectra per reduced eigenvalue batch (its r × r matrices: 10 MB at r = 72) [-]."""
+_REDUCED_CHUNK = 128
+"""Spectra per reduced eigenvalue batch (its r × r matrices: 5 MB at r = 72) [-]."""
 _QUANTILE_CHUNK = 256
 """Spectra per contour-inversion batch: bounds its memory to about 40 MB [-]."""
 
@@ -243,33 +243,35 @@ def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
     basis = band_limited_basis(f[low], w[low], window_s, n_nodes)
     h = window_s / n_nodes
     batch = g.shape[:-1]
-    g_low = g[..., low].reshape(int(np.prod(batch)), int(low.sum()))
+    rows = g.reshape(int(np.prod(batch)), f.size)
     k = min(_KEPT_EIGENVALUES, n_nodes)
-    kept = np.zeros((g_low.shape[0], k))
+    kept = np.zeros((rows.shape[0], k))
+    trace, sum_sq, gnu = (np.empty(rows.shape[0]) for _ in range(3))
     mult = np.concatenate([[n_nodes], 2.0 * (n_nodes - np.arange(1, n_nodes))])
+    lower = [np.tril_indices(ut.shape[0]) for ut in (basis.even_t, basis.odd_t)]
     with threadpool_limits(1, user_api="blas"):
-        # h·R(kh) per spectrum, (spectra, n): one 2-D product on one thread (deterministic)
-        flat = h * ((g_low * w[low]) @ basis.cos_lags)
-        trace = n_nodes * flat[:, 0]
-        sum_sq = flat**2 @ mult
-        # G·ν of (2) per half: ‖F‖ <= G·ν and ‖E‖² <= tr(A)·G·ν
-        gnu = np.maximum(g_low @ basis.even_tail, g_low @ basis.odd_tail)
-        for start in range(0, flat.shape[0], _REDUCED_CHUNK):
-            chunk = flat[start : start + _REDUCED_CHUNK]
-            parts = []
-            for lag_matrices, ut in ((basis.even_lags, basis.even_t),
-                                     (basis.odd_lags, basis.odd_t)):
-                r = ut.shape[0]
+        for start in range(0, rows.shape[0], _REDUCED_CHUNK):   # bounded memory per chunk
+            part = slice(start, start + _REDUCED_CHUNK)
+            g_low = rows[part][:, low]
+            # h·R(kh) per spectrum, (spectra, n): a 2-D product on one thread (deterministic)
+            lags = h * ((g_low * w[low]) @ basis.cos_lags)
+            trace[part] = n_nodes * lags[:, 0]
+            sum_sq[part] = lags**2 @ mult
+            # G·ν of (2), the larger of the halves: ‖F‖ <= G·ν and ‖E‖² <= tr(A)·G·ν
+            gnu[part] = np.maximum(g_low @ basis.even_tail, g_low @ basis.odd_tail)
+            halves = []
+            for lag_matrices, index in zip((basis.even_lags, basis.odd_lags), lower,
+                                           strict=True):
+                r = int(np.sqrt(2 * index[0].size + 0.25) - 0.5)
                 if r:
                     # U_rᵀ(P or M)U_r = Σₖ h·R(kh)·U_rᵀ(E_k ± F_k)U_r: one product; only the
                     # lower triangle is filled, the one eigvalsh reads (UPLO="L")
-                    reduced = np.zeros((chunk.shape[0], r, r))
-                    lower = np.tril_indices(r)
-                    reduced[:, lower[0], lower[1]] = chunk @ lag_matrices
-                    parts.append(np.linalg.eigvalsh(reduced, UPLO="L"))
-            lam = -np.sort(-np.clip(np.concatenate(parts, axis=-1), 0.0, None), axis=-1)
+                    reduced = np.zeros((lags.shape[0], r, r))
+                    reduced[:, index[0], index[1]] = lags @ lag_matrices
+                    halves.append(np.linalg.eigvalsh(reduced, UPLO="L"))
+            lam = -np.sort(-np.clip(np.concatenate(halves, axis=-1), 0.0, None), axis=-1)
             top = min(k, lam.shape[-1])
-            kept[start : start + _REDUCED_CHUNK, :top] = lam[:, :top]
+            kept[part, :top] = lam[:, :top]
     var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
     sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
     loose = np.flatnonzero(_reduction_bound(trace, gnu, kept[:, -1]) > _REDUCTION_RTOL * trace)
