@@ -204,12 +204,12 @@ def karhunen_loeve_eigenvalues(frequency_hz: ArrayLike, psd: ArrayLike, window_s
 
 
 # --------------------------------------------------------------------------- quantile
-EigenMethod = Literal["reduced", "eigvalsh"]
+_EigenMethod = Literal["reduced", "eigvalsh"]
 """How the engine gets the leading Nyström eigenvalues: "reduced" (the band-limited basis
 of :mod:`railride.comfort.band_limited_basis`, the default) or "eigvalsh" (every
 eigenvalue of both halves; the reference, today's method before issue 11)."""
 
-EIGEN_METHODS: tuple[str, ...] = ("reduced", "eigvalsh")
+_EIGEN_METHODS: tuple[str, ...] = ("reduced", "eigvalsh")
 
 
 def _full_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
@@ -302,7 +302,7 @@ def _reduction_bound(trace: np.ndarray, gnu: np.ndarray, theta_k: np.ndarray) ->
 
 
 def _lumped_terms(f: np.ndarray, g: np.ndarray, window_s: float, max_nodes: int,
-                  method: EigenMethod = "reduced"
+                  method: _EigenMethod = "reduced"
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Terms of m: weights aₖ = 2λₖ/T and powers pₖ of (1 − aₖs)^(−pₖ), plus a shift.
 
@@ -475,10 +475,10 @@ def window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window
 
 def _window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, window_s: float,
                          probability: float, max_nodes: int = MAX_NODES,
-                         method: EigenMethod = "reduced") -> np.ndarray:
+                         method: _EigenMethod = "reduced") -> np.ndarray:
     """:func:`window_rms_quantile` with a choice of eigenvalue method (tests, reference)."""
-    if method not in EIGEN_METHODS:
-        raise validation.error("method", method, "one of " + ", ".join(map(repr, EIGEN_METHODS)))
+    if method not in _EIGEN_METHODS:
+        raise validation.error("method", method, "one of " + ", ".join(map(repr, _EIGEN_METHODS)))
     f, g = check_psd_grid(frequency_hz, weighted_psd)
     t, prob = check_window_s(window_s), check_probability(probability)
     var = g @ trapezoid_weights(f)
