@@ -11,12 +11,14 @@ changing hands at every step, and stays on one.
 
 from __future__ import annotations
 
+import functools
 import os
 import threading
 from collections.abc import Callable
-from typing import TypeVar
+from contextlib import AbstractContextManager
+from typing import Any, TypeVar
 
-__all__ = ["available_cores", "in_two_threads"]
+__all__ = ["available_cores", "in_two_threads", "one_blas_thread"]
 
 First = TypeVar("First")
 Second = TypeVar("Second")
@@ -66,3 +68,26 @@ def in_two_threads(first: Callable[[], First],
     if errors:
         raise errors[0]
     return mine, results[0]
+
+
+@functools.cache
+def _controller() -> Any:
+    """The process's BLAS thread pools, inspected once.
+
+    threadpoolctl's inspection reads /proc/self/maps: about 1 ms a time, 0.3 s of a
+    100-value sweep that asked at each call.
+    """
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+def one_blas_thread() -> AbstractContextManager[Any]:
+    """Context in which BLAS runs on one thread (threadpoolctl), the controller reused.
+
+    railride's matrices are small (up to a few hundred rows): BLAS threads cost more CPU
+    than they save and spin on the cores the array work needs, and with one thread the
+    last digit of a product does not depend on the machine's thread count. The libraries
+    are those loaded at the first call (numpy's and scipy's BLAS, loaded by then).
+    """
+    return _controller().limit(limits=1, user_api="blas")

@@ -21,7 +21,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 
 from railride.comfort import band_limited_basis as bb
 from railride.comfort import window_quantile as wq
@@ -200,3 +200,18 @@ def test_unknown_eigenvalue_method_is_refused():
     with pytest.raises(ParameterError, match=r"method = 'lanczos': expected one of "
                                              r"'reduced', 'eigvalsh'"):
         wq._window_rms_quantile(f, g, T, P, method="lanczos")  # type: ignore[arg-type]
+
+
+def test_chunks_on_two_threads_give_the_numbers_of_one(monkeypatch: pytest.MonkeyPatch
+                                                       ) -> None:
+    import railride.threads
+
+    rng = np.random.default_rng(7)
+    f = np.linspace(0.0, 20.0, 1025)
+    peaks = rng.uniform(0.5, 12.0, (600, 1))
+    g = 1e-3 / (1.0 + ((f - peaks) / rng.uniform(0.2, 2.0, (600, 1))) ** 2)
+    assert g.shape[0] > 2 * max(wq._REDUCED_CHUNK, wq._QUANTILE_CHUNK)
+    two = wq.window_rms_quantile(f, g, 5.0, 0.95)
+    monkeypatch.setattr(railride.threads, "available_cores", lambda: 1)
+    one = wq.window_rms_quantile(f, g, 5.0, 0.95)
+    assert_array_equal(two, one)

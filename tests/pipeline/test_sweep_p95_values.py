@@ -98,3 +98,19 @@ def test_sharing_applies_to_a_smooth_parameter_with_enough_values() -> None:
         "secondary__vertical_stiffness", values, 100, {"measures": ["a_rms", "n_mv"]})
     assert not p95_over_values.shares_over_values(
         "secondary__vertical_stiffness", values, p95_over_values.MAX_SPEEDS + 1, {})
+
+
+def test_two_threads_give_the_numbers_of_one(coach: Vehicle, monkeypatch: pytest.MonkeyPatch
+                                             ) -> None:
+    # the values' passes (and the engine's chunks of spectra) run on two threads where two
+    # cores are free; with one core everything runs in the caller, in order
+    import railride.threads
+
+    values = np.linspace(250e3, 350e3, 12)
+    speeds = np.linspace(40.0, 300.0, 6) / 3.6
+    two = [r for _, r in sweep_results(coach, "secondary__vertical_stiffness", values, speeds)]
+    monkeypatch.setattr(railride.threads, "available_cores", lambda: 1)
+    one = [r for _, r in sweep_results(coach, "secondary__vertical_stiffness", values, speeds)]
+    for a, b in zip(two, one, strict=True):
+        for name, v in a.values.items():
+            assert_allclose(v, b.values[name], rtol=0, atol=0, err_msg=name)

@@ -117,6 +117,7 @@ def sweep(vehicle_file: Path | None, parameter: str, values: str, speed: str | N
     band = (fmin, fmax)
     vehicle = common.load(vehicle_file)
     name, unit = _sweep_parameter(parameter, vehicle)
+    common.reuse_freed_memory()
     numbers = [to_si(parameter, _number_or_text(item), unit)
                for item in common.parse_values(values)]
     # each value's rows are written as computed (memory bounded whatever the sweep's size);

@@ -62,6 +62,7 @@ __all__ = [
     "parse_speeds",
     "parse_values",
     "positive_float",
+    "reuse_freed_memory",
     "ride_options",
     "show_warning",
     "speed_m_s",
@@ -529,3 +530,30 @@ force_folder_option = click.option(
 json_option = click.option("--json", "as_json", is_flag=True,
                            help="Print JSON instead of a table.")
 """``--json``: print the table as one JSON object."""
+
+
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+"""glibc's ``mallopt`` parameters (malloc.h)."""
+
+
+def reuse_freed_memory() -> None:
+    """Let glibc's allocator keep and reuse freed blocks for the rest of this command.
+
+    A long run allocates and frees arrays of a few MB many times (chunks, FFT work
+    arrays, CSV blocks, a sweep's spectra). By default glibc returns each to the system
+    and the next one is page-faulted in again: about 80,000 page faults and 0.1-0.2 s of
+    system time for a 20-minute record at 200 Hz (``simulate``), 150,000 and 0.4 s for a
+    100-value × 100-speed ``sweep``. Blocks up to 32 MB (the largest threshold glibc accepts)
+    are therefore served from the heap, and the heap is not trimmed below 1 GB: 27,000
+    faults (46,000 for the sweep), about 10 MB (30 MB) more peak memory. A no-op where the C
+    library has no ``mallopt``. For commands only: a library call leaves the process's
+    allocator alone.
+    """
+    try:
+        import ctypes
+
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError, TypeError):  # not glibc (macOS, Windows, musl)
+        return
+    mallopt(_M_MMAP_THRESHOLD, 32 * 2**20)
+    mallopt(_M_TRIM_THRESHOLD, 2**30)

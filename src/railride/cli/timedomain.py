@@ -71,7 +71,7 @@ def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float 
     """
     from railride.timedomain.random_track import simulate_on_track
 
-    _reuse_freed_memory()
+    common.reuse_freed_memory()
     v = common.speed_m_s(speed)
     if profile_file is not None:
         _simulate_profile(vehicle_file, profile_file, v, speed, fs_hz, output, force)
@@ -99,30 +99,6 @@ def simulate_command(vehicle_file: Path | None, speed: float, duration_s: float 
         "vehicle": "preset coach" if vehicle_file is None else str(vehicle_file),
         "fs_hz": repr(float(fs))})
     click.echo(f"wrote {output}: {summary}")
-
-
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
-"""glibc's ``mallopt`` parameters (malloc.h)."""
-
-
-def _reuse_freed_memory() -> None:
-    """Let glibc's allocator keep and reuse freed blocks for the rest of this command.
-
-    A long run allocates and frees arrays of a few MB many times (chunks, FFT work
-    arrays, CSV blocks). By default glibc returns each to the system and the next one is
-    page-faulted in again: about 80,000 page faults and 0.1-0.2 s of system time for a
-    20-minute record at 200 Hz. Blocks up to 32 MB (the largest threshold glibc accepts)
-    are therefore served from the heap, and the heap is not trimmed below 1 GB: 27,000
-    faults, about 10 MB more peak memory. A no-op where the C library has no ``mallopt``.
-    """
-    try:
-        import ctypes
-
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError, TypeError):  # not glibc (macOS, Windows, musl)
-        return
-    mallopt(_M_MMAP_THRESHOLD, 32 * 2**20)
-    mallopt(_M_TRIM_THRESHOLD, 2**30)
 
 
 def _simulate_profile(vehicle_file: Path | None, profile_file: Path, v: float, speed: float,

@@ -45,7 +45,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+
+from railride.threads import one_blas_thread
 
 __all__ = ["BASIS_RTOL", "REDUCED_MAX_NODES", "BandLimitedBasis", "band_limited_basis"]
 
@@ -119,7 +120,7 @@ def _factor(f: np.ndarray, w: np.ndarray, window_s: float, n_nodes: int,
 
 def _leading_left_vectors(factor: np.ndarray) -> np.ndarray:
     """U_rᵀ of a factor: r the number of singular values above BASIS_RTOL of the largest."""
-    with threadpool_limits(1, user_api="blas"):   # threads: up to 20 times the CPU (measured)
+    with one_blas_thread():   # threads: up to 20 times the CPU (measured)
         u, s, _ = np.linalg.svd(factor, full_matrices=False)
     r = int(np.count_nonzero(s > BASIS_RTOL * s[0])) if s.size and s[0] > 0.0 else 0
     return np.ascontiguousarray(u[:, :r].T)
@@ -137,7 +138,7 @@ def _lag_matrices(ut: np.ndarray, n_nodes: int, sign: float) -> np.ndarray:
     v = u[::-1]
     lower = np.tril_indices(ut.shape[0])
     out = np.empty((n_nodes, lower[0].size))
-    with threadpool_limits(1, user_api="blas"):
+    with one_blas_thread():
         for k in range(n_nodes):
             if k < m:
                 d = u[: m - k].T @ u[k:]
@@ -178,7 +179,7 @@ def _projections(n_nodes: int, window_s: float
 
 def _outside(ut: np.ndarray, factor: np.ndarray) -> np.ndarray:
     """νⱼ = ‖(I − U_rU_rᵀ)cⱼ‖², per column of the factor (shape (n_low,)) [-]."""
-    with threadpool_limits(1, user_api="blas"):
+    with one_blas_thread():
         residual = factor - ut.T @ (ut @ factor)
     return (residual**2).sum(axis=0)
 

@@ -45,7 +45,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from threadpoolctl import ThreadpoolController
 from tqdm.auto import tqdm
 
 from railride import validation
@@ -67,6 +66,7 @@ from railride.frequency.response import PartialResponse, PointResponse, partial_
 from railride.io.files import write_csv
 from railride.model.assembly import VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
+from railride.threads import one_blas_thread
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
@@ -360,7 +360,7 @@ class _NestedGrid:
     def __init__(self, model: VehicleModel, band: tuple[float, float], level: int) -> None:
         self.model = model
         self.level = level
-        with _blas_controller().limit(limits=1, user_api="blas"):  # as in _MeanSquares.run
+        with one_blas_thread():  # as in _MeanSquares.run
             self.partial = _solve(model, integration.grid(band, level))
         self._points: PointResponse | None = None
 
@@ -409,12 +409,6 @@ def _check_finite(values: Mapping[str, np.ndarray], speeds: np.ndarray,
                 f"{name} = {float(v[i, j])!r} at {speeds[i] * 3.6:.6g} km/h, point "
                 f"{names[j]}: expected a finite value; the computation overflowed or lost "
                 "all accuracy for this vehicle and speed")
-
-
-@functools.cache
-def _blas_controller() -> ThreadpoolController:
-    """The process's thread pools, inspected once (threadpoolctl's inspection costs ~1 ms)."""
-    return ThreadpoolController()
 
 
 _WEIGHTINGS_CACHED_UP_TO = 12
@@ -499,7 +493,7 @@ class _MeanSquares:
         # bounded memory: the integrand block (cases × quantities × nf) and the arrays
         # behind it stay within about _BLOCK_ELEMENTS doubles, whatever the number of speeds
         # one BLAS thread: the products are small, and threads spin on the shared cores
-        with _blas_controller().limit(limits=1, user_api="blas"):
+        with one_blas_thread():
             return integration.integrate_band(
                 integrand, level, self.band, rtol=2 * self.rtol, max_level=self.max_level,
                 max_elements=max(1, _BLOCK_ELEMENTS // (nw * npts)),
