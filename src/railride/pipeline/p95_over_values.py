@@ -50,15 +50,19 @@ __all__ = ["BLOCK_ELEMENTS", "CONFIRM_WIDER_THAN", "INITIAL_VALUE_NODES", "MAX_S
            "MIN_VALUES", "MOVES_WHEELSETS", "block_size", "first_value_nodes", "shares_over_values",
            "sweep_block"]
 
-INITIAL_VALUE_NODES = 5
-"""Values sampled exactly before the first held-out check, per (speed, point) [-]."""
+INITIAL_VALUE_NODES = 3
+"""Values sampled exactly before the first held-out check, per (speed, point), beside
+those of :func:`first_value_nodes`' bound [-]. Measured over 100 values × 100 speeds of five
+parameters of the preset, against the exact estimate at every value: 3 gives at most
+4.6e-4 (secondary damping; 6.9e-5 on the secondary stiffness at 11 % exact spectra), 5
+gives 4.2e-4 at up to twice the exact spectra (17 % there), 2 gives 1.15e-3."""
 
 CONFIRM_WIDER_THAN = 8
 """An interval of more values than this passes only when its halves pass too [-]: one
 check per interval left 1.25e-3 over 100 values of the bending stiffness (2-8 GN m²) × 100
 speeds, over the 1e-3 of issue 11; two levels above 8 values 4.2e-4 (measured)."""
 
-MIN_VALUES = 2 * INITIAL_VALUE_NODES
+MIN_VALUES = 10
 """Fewer distinct values than this: each value on its own (sampling would save little) [-]."""
 
 MOVES_WHEELSETS = frozenset({"carbody__bogie_semi_spacing", "bogie__semi_wheelbase"})
