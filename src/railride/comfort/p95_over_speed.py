@@ -1,7 +1,7 @@
 """EN 12299 a_P95 over many speeds: the exact estimate at a few, a corrected proxy at the rest.
 
 The window-quantile engine (:mod:`railride.comfort.window_quantile`) costs one
-Karhunen-Loève eigen-decomposition and one contour inversion per spectrum, about 1.5 ms;
+Karhunen-Loève eigen-decomposition and one contour inversion per spectrum, about 0.6 ms;
 a comfort map of 1000 speeds and three points needs 3000 of them. Its moment-matched
 (Satterthwaite) approximation :func:`~railride.comfort.window_quantile.window_rms_quantile_gamma`
 costs about 20 times less and carries the same two first cumulants of the window mean
