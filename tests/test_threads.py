@@ -44,3 +44,13 @@ def test_an_error_of_either_reaches_the_caller(monkeypatch, cores, failing):
 
 def test_available_cores_is_a_positive_count():
     assert isinstance(threads.available_cores(), int) and threads.available_cores() >= 1
+
+
+@pytest.mark.parametrize(("value", "expected_at_most"), [("1", 1), ("2", 2), ("", None),
+                                                         ("many", None), ("0", None)])
+def test_omp_num_threads_caps_the_cores(monkeypatch, value, expected_at_most):
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    free = threads.available_cores()
+    monkeypatch.setenv("OMP_NUM_THREADS", value)
+    cores = threads.available_cores()
+    assert cores == (free if expected_at_most is None else min(free, expected_at_most))

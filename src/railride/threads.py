@@ -25,9 +25,18 @@ Second = TypeVar("Second")
 
 
 def available_cores() -> int:
-    """CPUs this process may run on (its affinity mask where the OS has one) [-]."""
+    """CPUs this process may use [-].
+
+    Its affinity mask (where the OS has one), at most ``OMP_NUM_THREADS`` when that is set
+    to a positive integer: a process told to use one thread (``OMP_NUM_THREADS=1``, as a
+    Dask worker's nanny and batch schedulers set it) gets no helper thread either.
+    """
     affinity = getattr(os, "sched_getaffinity", None)
-    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
+    cores = len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
+    limit = os.environ.get("OMP_NUM_THREADS", "").strip()
+    if limit.isdigit() and int(limit) > 0:
+        cores = min(cores, int(limit))
+    return cores
 
 
 def in_two_threads(first: Callable[[], First],
