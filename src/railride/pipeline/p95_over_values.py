@@ -232,10 +232,18 @@ def sweep_block(vehicles: Sequence[Vehicle], values: np.ndarray, speeds_m_s: np.
                      n_points: int = n_points) -> np.ndarray:
             out = known[value_index, series]
             missing = np.flatnonzero(np.isnan(out))
-            for k in np.unique(value_index[missing]):
-                here = missing[value_index[missing] == k]
-                speed, point = np.divmod(series[here], n_points)
-                out[here] = done[int(k)].exact_window_p95(m, speed, point)
+            values = np.unique(value_index[missing])
+
+            def new_passes(share: np.ndarray) -> Callable[[], None]:
+                def work() -> None:
+                    for k in share:   # each value's missing pairs in one new pass
+                        here = missing[value_index[missing] == k]
+                        speed, point = np.divmod(series[here], n_points)
+                        out[here] = done[int(k)].exact_window_p95(m, speed, point)
+                return work
+
+            with one_blas_thread():     # two values at a time, as the first passes
+                in_two_threads(new_passes(values[0::2]), new_passes(values[1::2]))
             return out
 
         corrected = p95_over_speed.corrected_proxy(
