@@ -135,3 +135,26 @@ def test_peak_memory_does_not_grow_with_speeds_or_values(tmp_path: Path) -> None
     small, large = (float(x) for x in run.stdout.split())
     assert large - small < 20.0, (small, large)
     assert large < 300.0, (small, large)
+
+
+_PEAK_SHARED = _PEAK.replace('measures=["a_rms"]', "").replace(
+    "def sweep(n_values, repeats):",
+    "from railride.cli.common import reuse_freed_memory\n"
+    "reuse_freed_memory()  # as the railride sweep command\n\n"
+    "def sweep(n_values, repeats):").replace("sweep(1, 1)  # imports", "sweep(12, 1)  # imports")
+
+
+def test_the_shared_en12299_sweep_keeps_its_memory_bounded_too(tmp_path: Path) -> None:
+    # every measure, 12 values: the EN 12299 estimate sampled across the values, two
+    # values' passes at a time on two threads; 12 x 400 speeds after 12 x 100 (measured:
+    # 12 x 2000 once peaked at 382 MB, before the speeds were chunked and glibc kept to one
+    # arena; 254 MB since)
+    if sys.platform != "linux":
+        pytest.skip("reads VmHWM from /proc/self/status (Linux)")
+    env = {**os.environ, "PYTHONPATH": SRC}
+    run = subprocess.run([sys.executable, "-c", textwrap.dedent(_PEAK_SHARED), "12", "4"],
+                         capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
+                         check=True)
+    small, large = (float(x) for x in run.stdout.split())
+    assert large - small < 30.0, (small, large)
+    assert large < 300.0, (small, large)

@@ -532,7 +532,7 @@ json_option = click.option("--json", "as_json", is_flag=True,
 """``--json``: print the table as one JSON object."""
 
 
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD, _M_ARENA_MAX = -1, -3, -8
 """glibc's ``mallopt`` parameters (malloc.h)."""
 
 
@@ -557,3 +557,7 @@ def reuse_freed_memory() -> None:
         return
     mallopt(_M_MMAP_THRESHOLD, 32 * 2**20)
     mallopt(_M_TRIM_THRESHOLD, 2**30)
+    # one arena: a helper thread would get its own, and each kept at its peak (untrimmed)
+    # doubled the held memory: 12 values x 2000 speeds of a sweep peaked at 382 MB, 254 MB
+    # with one arena (280 MB with glibc's defaults; measured)
+    mallopt(_M_ARENA_MAX, 1)

@@ -71,9 +71,10 @@ MOVES_WHEELSETS = frozenset({"carbody__bogie_semi_spacing", "bogie__semi_wheelba
 MAX_SPEEDS = 2048
 """More speeds than this: each value on its own (the sweep's speed chunks bound memory) [-]."""
 
-BLOCK_ELEMENTS = 1_000_000
-"""Bound on values × speeds × points of one block of values held together (the results
-and proxies of a block, some 100 MB at most) [-]."""
+BLOCK_ELEMENTS = 300_000
+"""Bound on values × speeds × points of one block of values held together (their results
+and proxies, some 30 MB; the speeds are computed in the sweep's chunks) [-]."""
+
 
 _PASS_OPTIONS = ("track", "band_hz", "rtol", "x_m", "measures", "max_points")
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
@@ -256,7 +256,15 @@ def sweep_results(vehicle: Vehicle, parameter: str, values: Sequence[float] | np
                    unit="value")
         for start in range(0, vals.size, size):
             block = slice(start, start + size)
-            results = over_values.sweep_block(vehicles[block], vals[block], speeds, options)
+
+            def compute(part: np.ndarray, opts: dict[str, Any],
+                        block: slice = block) -> list[RideComfort]:
+                return over_values.sweep_block(vehicles[block], vals[block], part, opts)
+
+            # speeds in chunks as for one value at a time (the passes' memory), the values
+            # of the block together in each
+            chunk = speeds.size if speed_chunk is None else speed_chunk
+            results = _over_speed_chunks(compute, speeds, chunk, options)
             bar.update(len(results))
             yield from zip((float(v) for v in vals[block]), results, strict=True)
         bar.close()
@@ -272,34 +280,50 @@ def sweep_results(vehicle: Vehicle, parameter: str, values: Sequence[float] | np
 
 def _chunked(vehicle: Vehicle, speeds: np.ndarray, chunk: int,
              options: dict[str, Any]) -> RideComfort:
-    """:func:`ride_comfort` over ``speeds`` in calls of at most ``chunk`` speeds, joined.
+    """:func:`ride_comfort` over ``speeds`` in calls of at most ``chunk`` speeds, joined."""
+    def compute(part: np.ndarray, opts: dict[str, Any]) -> list[RideComfort]:
+        return [ride_comfort(vehicle, part, **opts)]
 
-    The track-coverage warning is the one for all the speeds (as one call would give), not
-    one per chunk; other warnings (an accuracy not reached) pass through.
+    return _over_speed_chunks(compute, speeds, chunk, options)[0]
+
+
+def _over_speed_chunks(compute: Callable[[np.ndarray, dict[str, Any]], list[RideComfort]],
+                       speeds: np.ndarray, chunk: int,
+                       options: dict[str, Any]) -> list[RideComfort]:
+    """``compute(speeds, options)`` over chunks of at most ``chunk`` speeds, each result joined.
+
+    ``compute`` returns one :class:`RideComfort` per value. The track-coverage warning is the
+    one for all the speeds (as one call would give), not one per chunk; other warnings (an
+    accuracy not reached) pass through.
     """
     track = options.get("track", inspect.signature(ride_comfort).parameters["track"].default)
     spectrum = track if isinstance(track, TrackSpectrum) else track_spectrum(track)
     options = {**options, "track": spectrum}
-    parts: list[RideComfort] = []
+    parts: list[list[RideComfort]] = []
     for start in range(0, speeds.size, chunk):
         part = speeds[start:start + chunk]
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            parts.append(ride_comfort(vehicle, part, **options))
-        band = parts[-1].band_hz  # as ride_comfort checked it
+            parts.append(compute(part, options))
+        band = parts[-1][0].band_hz  # as ride_comfort checked it
         per_chunk = spectrum.band_coverage_warning(band, part)
         for w in caught:
             if per_chunk is not None and str(w.message) == per_chunk:
                 continue
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    track_wavenumber_warning(spectrum, parts[0].band_hz, speeds)
-    first = parts[0]
-    return dataclasses.replace(
-        first,
-        speed_m_s=np.concatenate([p.speed_m_s for p in parts]),
-        values={k: np.concatenate([p.values[k] for p in parts]) for k in first.values},
-        error_estimate=np.concatenate([p.error_estimate for p in parts]),
-        n_frequencies=np.concatenate([p.n_frequencies for p in parts]))
+    track_wavenumber_warning(spectrum, parts[0][0].band_hz, speeds)
+    if len(parts) == 1:
+        return parts[0]
+    joined = []
+    for k, first in enumerate(parts[0]):
+        of_value = [p[k] for p in parts]
+        joined.append(dataclasses.replace(
+            first,
+            speed_m_s=np.concatenate([p.speed_m_s for p in of_value]),
+            values={n: np.concatenate([p.values[n] for p in of_value]) for n in first.values},
+            error_estimate=np.concatenate([p.error_estimate for p in of_value]),
+            n_frequencies=np.concatenate([p.n_frequencies for p in of_value])))
+    return joined
 
 
 @dataclass(frozen=True)
