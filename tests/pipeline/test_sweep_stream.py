@@ -146,9 +146,11 @@ _PEAK_SHARED = _PEAK.replace('measures=["a_rms"]', "").replace(
 
 def test_the_shared_en12299_sweep_keeps_its_memory_bounded_too(tmp_path: Path) -> None:
     # every measure, 12 values: the EN 12299 estimate sampled across the values, two
-    # values' passes at a time on two threads; 12 x 400 speeds after 12 x 100 (measured:
-    # 12 x 2000 once peaked at 382 MB, before the speeds were chunked and glibc kept to one
-    # arena; 254 MB since)
+    # values' passes at a time on two threads; 12 x 400 speeds after 12 x 100. Measured:
+    # the peak grows by 8-30 MB in chunks of SPEED_CHUNK speeds (the heap's fragmentation;
+    # 30 under CI's load) and by 83-117 MB with all speeds in one pass per value (to 296-329
+    # MB); 12 x 2000 speeds peaked at 404 MB before the chunks and glibc's single arena,
+    # 254-261 MB since
     if sys.platform != "linux":
         pytest.skip("reads VmHWM from /proc/self/status (Linux)")
     env = {**os.environ, "PYTHONPATH": SRC}
@@ -156,5 +158,5 @@ def test_the_shared_en12299_sweep_keeps_its_memory_bounded_too(tmp_path: Path) -
                          capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
                          check=True)
     small, large = (float(x) for x in run.stdout.split())
-    assert large - small < 30.0, (small, large)
+    assert large - small < 60.0, (small, large)
     assert large < 300.0, (small, large)
