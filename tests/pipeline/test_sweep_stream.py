@@ -120,19 +120,25 @@ print(small, peak_mb())
 """
 
 
+def _peaks_mb(script: str, n_values: int, repeats: int, cwd: Path) -> tuple[float, float]:
+    """Run a peak script in a fresh interpreter: its peaks after one chunk and after all [MB]."""
+    if sys.platform != "linux":
+        pytest.skip("reads VmHWM from /proc/self/status (Linux)")
+    env = {**os.environ, "PYTHONPATH": SRC}
+    run = subprocess.run([sys.executable, "-c", textwrap.dedent(script), str(n_values),
+                          str(repeats)], capture_output=True, text=True, env=env, cwd=cwd,
+                         timeout=300, check=True)
+    small, large = (float(x) for x in run.stdout.split())
+    return small, large
+
+
 def test_peak_memory_does_not_grow_with_speeds_or_values(tmp_path: Path) -> None:
     # 2 values x 500 speeds after 1 value x 100: in one ride_comfort call per value the peak
     # rises by about 100 MB (measured: 0.2 MB per speed for a_rms); in chunks of
     # SPEED_CHUNK speeds by under 1 MB (measured 0.6 MB), whatever the values and speeds.
     # The 300 MB bound for large sweeps with every measure is measured by
     # benchmarks/bench_startup_sweep.py --memory (minutes, too long for a test).
-    if sys.platform != "linux":
-        pytest.skip("reads VmHWM from /proc/self/status (Linux)")
-    env = {**os.environ, "PYTHONPATH": SRC}
-    run = subprocess.run([sys.executable, "-c", textwrap.dedent(_PEAK), "2", "5"],
-                         capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120,
-                         check=True)
-    small, large = (float(x) for x in run.stdout.split())
+    small, large = _peaks_mb(_PEAK, 2, 5, tmp_path)
     assert large - small < 20.0, (small, large)
     assert large < 300.0, (small, large)
 
@@ -151,12 +157,6 @@ def test_the_shared_en12299_sweep_keeps_its_memory_bounded_too(tmp_path: Path) -
     # 30 under CI's load) and by 83-117 MB with all speeds in one pass per value (to 296-329
     # MB); 12 x 2000 speeds peaked at 404 MB before the chunks and glibc's single arena,
     # 254-261 MB since
-    if sys.platform != "linux":
-        pytest.skip("reads VmHWM from /proc/self/status (Linux)")
-    env = {**os.environ, "PYTHONPATH": SRC}
-    run = subprocess.run([sys.executable, "-c", textwrap.dedent(_PEAK_SHARED), "12", "4"],
-                         capture_output=True, text=True, env=env, cwd=tmp_path, timeout=300,
-                         check=True)
-    small, large = (float(x) for x in run.stdout.split())
+    small, large = _peaks_mb(_PEAK_SHARED, 12, 4, tmp_path)
     assert large - small < 60.0, (small, large)
     assert large < 300.0, (small, large)
