@@ -54,3 +54,20 @@ def test_omp_num_threads_caps_the_cores(monkeypatch, value, expected_at_most):
     monkeypatch.setenv("OMP_NUM_THREADS", value)
     cores = threads.available_cores()
     assert cores == (free if expected_at_most is None else min(free, expected_at_most))
+
+
+@pytest.mark.parametrize("cores", [1, 2])
+@pytest.mark.parametrize("n", [0, 1, 2, 7])
+def test_for_each_works_every_item_once(monkeypatch, cores, n):
+    monkeypatch.setattr(threads, "available_cores", lambda: cores)
+    seen: list[tuple[int, int]] = []
+    lock = threading.Lock()
+
+    def work(item: int) -> None:
+        with lock:
+            seen.append((item, threading.get_ident()))
+
+    threads.for_each_in_two_threads(work, list(range(n)))
+    assert sorted(item for item, _ in seen) == list(range(n))
+    helper = {ident for _, ident in seen} - {threading.get_ident()}
+    assert bool(helper) == (cores == 2 and n >= 2)

@@ -14,14 +14,15 @@ from __future__ import annotations
 import functools
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager
 from typing import Any, TypeVar
 
-__all__ = ["available_cores", "in_two_threads", "one_blas_thread"]
+__all__ = ["available_cores", "for_each_in_two_threads", "in_two_threads", "one_blas_thread"]
 
 First = TypeVar("First")
 Second = TypeVar("Second")
+Item = TypeVar("Item")
 
 
 def available_cores() -> int:
@@ -77,6 +78,34 @@ def in_two_threads(first: Callable[[], First],
     if errors:
         raise errors[0]
     return mine, results[0]
+
+
+def for_each_in_two_threads(work: Callable[[Item], object], items: Sequence[Item]) -> None:
+    """``work(item)`` for every item, alternate items on a helper thread.
+
+    The items' work must be independent (each writes its own outputs), so that a result
+    does not depend on which thread computed it: chunks of spectra
+    (:mod:`railride.comfort.window_quantile`), a sweep's values
+    (:mod:`railride.pipeline.p95_over_values`). With fewer than two items, or one core,
+    everything runs in the caller, in order.
+
+    Parameters
+    ----------
+    work : callable
+        Called once per item; its return value is ignored.
+    items : sequence
+        What to work on.
+    """
+    def share(mine: Sequence[Item]) -> Callable[[], None]:
+        def run() -> None:
+            for item in mine:
+                work(item)
+        return run
+
+    if len(items) < 2:
+        share(items)()
+        return
+    in_two_threads(share(items[0::2]), share(items[1::2]))
 
 
 @functools.cache

@@ -206,6 +206,8 @@ def test_chunks_on_two_threads_give_the_numbers_of_one(monkeypatch: pytest.Monke
                                                        ) -> None:
     import railride.threads
 
+    if railride.threads.available_cores() < 2:
+        pytest.skip("one core: no helper thread to compare with")
     rng = np.random.default_rng(7)
     f = np.linspace(0.0, 20.0, 1025)
     peaks = rng.uniform(0.5, 12.0, (600, 1))

@@ -106,6 +106,8 @@ def test_two_threads_give_the_numbers_of_one(coach: Vehicle, monkeypatch: pytest
     # cores are free; with one core everything runs in the caller, in order
     import railride.threads
 
+    if railride.threads.available_cores() < 2:
+        pytest.skip("one core: no helper thread to compare with")
     values = np.linspace(250e3, 350e3, 12)
     speeds = np.linspace(40.0, 300.0, 6) / 3.6
     two = [r for _, r in sweep_results(coach, "secondary__vertical_stiffness", values, speeds)]

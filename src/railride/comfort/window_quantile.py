@@ -55,7 +55,6 @@ References
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -70,7 +69,7 @@ from railride.comfort.spectral import (
     trapezoid_weights,
 )
 from railride.errors import ParameterError
-from railride.threads import in_two_threads, one_blas_thread
+from railride.threads import for_each_in_two_threads, one_blas_thread
 
 __all__ = [
     "HARD_MAX_NODES",
@@ -119,28 +118,6 @@ _REDUCED_CHUNK = 128
 """Spectra per reduced eigenvalue batch (its r × r matrices: 5 MB at r = 72) [-]."""
 _QUANTILE_CHUNK = 256
 """Spectra per contour-inversion batch: bounds its memory to about 40 MB [-]."""
-
-def _on_two_threads(work: Callable[[int], None], starts: range) -> None:
-    """``work(start)`` for every chunk start, alternate chunks on a helper thread.
-
-    numpy releases the GIL in its LAPACK, BLAS and ufunc loops, so two chunks of spectra
-    run at once on two cores (:func:`railride.threads.in_two_threads`; measured 1.7 times
-    faster on the eigenvalue solves); each chunk writes its own rows, and a chunk is
-    computed the same way whichever thread takes it.
-    """
-    chunks = list(starts)
-    if len(chunks) < 2:
-        for start in chunks:
-            work(start)
-        return
-    def share(mine: list[int]) -> Callable[[], None]:
-        def run() -> None:
-            for start in mine:
-                work(start)
-        return run
-
-    in_two_threads(share(chunks[0::2]), share(chunks[1::2]))
-
 
 # --------------------------------------------------------------------------- KL eigenvalues
 def _choose_nodes(f: np.ndarray, g: np.ndarray, window_s: float,
@@ -296,10 +273,11 @@ def _reduced_summary(f: np.ndarray, g: np.ndarray, window_s: float, n_nodes: int
         top = min(k, lam.shape[-1])
         kept[part, :top] = lam[:, :top]
 
-    # bounded memory per chunk; the chunks on two threads where two cores are free (each
-    # writes its own rows: the numbers do not depend on it)
+    # bounded memory per chunk; the chunks on two threads where two cores are free (numpy
+    # releases the GIL in LAPACK, BLAS and ufunc loops: 1.7 times faster on the eigenvalue
+    # solves, measured; each chunk writes its own rows, so the numbers do not depend on it)
     with one_blas_thread():
-        _on_two_threads(chunk, range(0, rows.shape[0], _REDUCED_CHUNK))
+        for_each_in_two_threads(chunk, range(0, rows.shape[0], _REDUCED_CHUNK))
     var_high = (g[..., ~low] * w[~low]).sum(axis=-1)
     sq_high = (g[..., ~low] ** 2 * w[~low]).sum(axis=-1)
     loose = np.flatnonzero(_reduction_bound(trace, gnu, kept[:, -1]) > _REDUCTION_RTOL * trace)
@@ -523,7 +501,7 @@ def _window_rms_quantile(frequency_hz: ArrayLike, weighted_psd: ArrayLike, windo
             q[part] = quadratic_form_quantile(a[part], p[part], prob)
 
         # the contour inversion holds (spectra, nodes, terms) complex arrays: bounded chunks
-        _on_two_threads(chunk, range(0, q.size, _QUANTILE_CHUNK))
+        for_each_in_two_threads(chunk, range(0, q.size, _QUANTILE_CHUNK))
         out[live] = np.sqrt(q + shift)
     return out
 

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import inspect
 import itertools
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -42,7 +42,7 @@ import numpy as np
 from railride.comfort import p95_over_speed
 from railride.model.vehicle import Vehicle
 from railride.pipeline.ride import RideComfort, _RidePass, ride_comfort
-from railride.threads import in_two_threads, one_blas_thread
+from railride.threads import for_each_in_two_threads, one_blas_thread
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
@@ -203,22 +203,18 @@ def sweep_block(vehicles: Sequence[Vehicle], values: np.ndarray, speeds_m_s: np.
     first, planned = first_value_nodes(ordered, speeds_m_s, float(kw["band_hz"][1]))
     passes: list[_RidePass | None] = [None] * len(ordered)
 
-    def first_passes(indices: range) -> Callable[[], None]:
-        def run() -> None:
-            for k in indices:
-                one = _RidePass(ordered[k], speeds_m_s, progress=False, en12299="both",
-                                exact_speeds=planned[k], **kw)
-                one.release()
-                passes[k] = one
-        return run
+    def first_pass(k: int) -> None:
+        one = _RidePass(ordered[k], speeds_m_s, progress=False, en12299="both",
+                        exact_speeds=planned[k], **kw)
+        one.release()
+        passes[k] = one
 
     # the values' passes are independent: alternate values on a helper thread where two
     # cores are free (numpy releases the GIL in its array work; measured 1.4 times faster
     # on a 100 × 100 sweep), BLAS on one thread throughout so that no pass sees another's
     # thread setting (each value's numbers are those of a serial run)
     with one_blas_thread():
-        in_two_threads(first_passes(range(0, len(ordered), 2)),
-                       first_passes(range(1, len(ordered), 2)))
+        for_each_in_two_threads(first_pass, range(len(ordered)))
     done = [run for run in passes if run is not None]
     assert len(done) == len(ordered)
     p95: list[dict[str, np.ndarray]] = [{} for _ in passes]
@@ -233,18 +229,14 @@ def sweep_block(vehicles: Sequence[Vehicle], values: np.ndarray, speeds_m_s: np.
                      n_points: int = n_points) -> np.ndarray:
             out = known[value_index, series]
             missing = np.flatnonzero(np.isnan(out))
-            values = np.unique(value_index[missing])
 
-            def new_passes(share: np.ndarray) -> Callable[[], None]:
-                def work() -> None:
-                    for k in share:   # each value's missing pairs in one new pass
-                        here = missing[value_index[missing] == k]
-                        speed, point = np.divmod(series[here], n_points)
-                        out[here] = done[int(k)].exact_window_p95(m, speed, point)
-                return work
+            def new_pass(value: int) -> None:  # a value's missing pairs in one new pass
+                here = missing[value_index[missing] == value]
+                speed, point = np.divmod(series[here], n_points)
+                out[here] = done[value].exact_window_p95(m, speed, point)
 
-            with one_blas_thread():     # two values at a time, as the first passes
-                in_two_threads(new_passes(values[0::2]), new_passes(values[1::2]))
+            with one_blas_thread():           # two values at a time, as the first passes
+                for_each_in_two_threads(new_pass, np.unique(value_index[missing]).tolist())
             return out
 
         corrected = p95_over_speed.corrected_proxy(

@@ -510,6 +510,26 @@ def _content_top_hz(f: np.ndarray, psd: np.ndarray) -> float:
     return float(f[top].max()) if top.size else 0.0
 
 
+def _exact_in_new_pass(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measure,
+                       want: np.ndarray) -> np.ndarray:
+    """The exact EN 12299 estimate of ``m`` where ``want`` (speeds, points) holds [m s⁻²].
+
+    One pass of ``sums`` over ``speeds`` [m s⁻¹] (each speed on the grid it converges on,
+    as in the first pass: the same spectra); NaN where not wanted.
+    """
+    got = np.full(want.shape, np.nan)
+    block = sums.weights.index(m.weighting)
+
+    def hook(done: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
+        sel = want[done]
+        part = np.full(sel.shape, np.nan)
+        part[sel] = m.from_weighted_psd(f, y[:, block][sel])
+        got[done] = part
+
+    sums.run(speeds, hook)
+    return got
+
+
 def _p95_interpolated(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measure,
                       proxy: np.ndarray, top_hz: float,
                       cached: Mapping[int, tuple[np.ndarray, np.ndarray]]
@@ -524,7 +544,6 @@ def _p95_interpolated(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measur
     unique, first, inverse = np.unique(speeds, return_index=True, return_inverse=True)
     unique, first = unique[::-1], first[::-1]          # 1/v ascending
     inverse = unique.size - 1 - inverse
-    block = sums.weights.index(m.weighting)
 
     def exact_at(speed_index: np.ndarray, point_index: np.ndarray) -> np.ndarray:
         cases, inv = np.unique(speed_index, return_inverse=True)
@@ -545,15 +564,8 @@ def _p95_interpolated(sums: _MeanSquares, speeds: np.ndarray, m: registry.Measur
             part[sel] = m.from_weighted_psd(f, y[sel])
             got[rows] = part
         rest = np.flatnonzero(~held)
-
-        def hook(done: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
-            sel = want[rest[done]]
-            part = np.full(sel.shape, np.nan)
-            part[sel] = m.from_weighted_psd(f, y[:, block][sel])
-            got[rest[done]] = part
-
         if rest.size:
-            sums.run(unique[cases[rest]], hook)
+            got[rest] = _exact_in_new_pass(sums, unique[cases[rest]], m, want[rest])
         return got[inv, point_index]
 
     step = p95_over_speed.max_inverse_speed_step(sums.spread_m, top_hz)
@@ -756,17 +768,7 @@ class _RidePass:
         cases, inv = np.unique(speed_index, return_inverse=True)
         want = np.zeros((cases.size, sums.npts), dtype=bool)
         want[inv, point_index] = True
-        got = np.full(want.shape, np.nan)
-        block = sums.weights.index(m.weighting)
-
-        def hook(done: np.ndarray, f: np.ndarray, y: np.ndarray) -> None:
-            sel = want[done]
-            part = np.full(sel.shape, np.nan)
-            part[sel] = m.from_weighted_psd(f, y[:, block][sel])
-            got[done] = part
-
-        sums.run(self.speeds[cases], hook)
-        return got[inv, point_index]
+        return _exact_in_new_pass(sums, self.speeds[cases], m, want)[inv, point_index]
 
     def result(self, p95: Mapping[str, np.ndarray] | None = None) -> RideComfort:
         """The measures as a :class:`RideComfort` (``p95``: EN 12299 values to use)."""
