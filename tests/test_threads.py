@@ -71,3 +71,23 @@ def test_for_each_works_every_item_once(monkeypatch, cores, n):
     assert sorted(item for item, _ in seen) == list(range(n))
     helper = {ident for _, ident in seen} - {threading.get_ident()}
     assert bool(helper) == (cores == 2 and n >= 2)
+
+
+def test_for_each_stops_the_other_thread_after_a_failure(monkeypatch):
+    # the caller's items fail at once; the helper's share must end after its current
+    # item, not run all of them (an interrupted sweep waited for half its values)
+    import time
+
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
+    done: list[int] = []
+
+    def work(item: int) -> None:
+        if item % 2 == 0:           # the caller's share (items 0, 2, 4, ...)
+            time.sleep(0.05)
+            raise KeyboardInterrupt
+        time.sleep(0.02)
+        done.append(item)
+
+    with pytest.raises(KeyboardInterrupt):
+        threads.for_each_in_two_threads(work, list(range(200)))
+    assert len(done) < 10, done

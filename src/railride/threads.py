@@ -96,10 +96,19 @@ def for_each_in_two_threads(work: Callable[[Item], object], items: Sequence[Item
     items : sequence
         What to work on.
     """
+    stop = threading.Event()    # set by the first failure (or Ctrl-C): the other thread
+                                # ends after its current item instead of its whole share
+
     def share(mine: Sequence[Item]) -> Callable[[], None]:
         def run() -> None:
-            for item in mine:
-                work(item)
+            try:
+                for item in mine:
+                    if stop.is_set():
+                        return
+                    work(item)
+            except BaseException:
+                stop.set()
+                raise
         return run
 
     if len(items) < 2:
