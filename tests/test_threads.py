@@ -91,3 +91,75 @@ def test_for_each_stops_the_other_thread_after_a_failure(monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         threads.for_each_in_two_threads(work, list(range(200)))
     assert len(done) < 10, done
+
+
+@pytest.mark.parametrize("cores", [1, 2])
+@pytest.mark.parametrize("n", [0, 1, 2, 9])
+def test_map_gives_every_result_in_order(monkeypatch, cores, n):
+    monkeypatch.setattr(threads, "available_cores", lambda: cores)
+    caller = threading.get_ident()
+    out = list(threads.map_in_two_threads(lambda i: (i * i, threading.get_ident()), range(n)))
+    assert [value for value, _ in out] == [i * i for i in range(n)]
+    helper = {ident for _, ident in out} - {caller}
+    assert bool(helper) == (cores == 2 and n >= 2)
+    # the odd items are the helper's: the caller computes the even ones
+    if cores == 2 and n >= 2:
+        assert all((ident == caller) == (i % 2 == 0) for i, (_, ident) in enumerate(out))
+
+
+def test_map_holds_at_most_two_results_ahead(monkeypatch):
+    import time
+
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
+    started: list[int] = []
+
+    def work(i: int) -> int:
+        started.append(i)
+        return i
+
+    results = threads.map_in_two_threads(work, list(range(40)))
+    assert next(results) == 0
+    time.sleep(0.3)  # the caller does not take the next results: the helper must wait
+    helper_items = [i for i in started if i % 2 == 1]
+    assert helper_items == [1, 3], started
+    assert list(results) == list(range(1, 40))
+
+
+@pytest.mark.parametrize("failing", [0, 1, 6, 7])
+def test_map_raises_the_first_failure_in_order(monkeypatch, failing):
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
+
+    def work(i: int) -> int:
+        if i == failing:
+            raise ValueError(f"item {i}")
+        return i
+
+    got: list[int] = []
+
+    def consume() -> None:
+        for value in threads.map_in_two_threads(work, list(range(20))):
+            got.append(value)
+
+    with pytest.raises(ValueError, match=f"item {failing}"):
+        consume()
+    assert got == list(range(failing))  # every result before the failure, in order
+
+
+def test_closing_the_map_early_stops_the_helper(monkeypatch):
+    import time
+
+    monkeypatch.setattr(threads, "available_cores", lambda: 2)
+    done: list[int] = []
+
+    def work(i: int) -> int:
+        time.sleep(0.01)
+        done.append(i)
+        return i
+
+    results = threads.map_in_two_threads(work, list(range(400)))
+    assert [next(results) for _ in range(3)] == [0, 1, 2]
+    results.close()  # e.g. the caller's write failed: the helper ends after its item
+    count = len(done)
+    time.sleep(0.1)
+    assert len(done) == count <= 8, done
+    assert not any(t.name == "railride-helper" for t in threading.enumerate())

@@ -4,9 +4,12 @@ numpy releases the GIL inside its array operations (ufuncs, ``take``, ``compress
 FFTs), so two independent pieces of large array work run at once on two threads: the
 synthetic profile's transforms on the run's grid (four axles, FFTs of ~300,000 points)
 split their axles in two with :func:`in_two_threads`; the results never depend on the
-split (each piece writes its own outputs). Work made of many small array steps (the
-record CSV formatting, the modal recursion) was measured slower on two threads, the GIL
-changing hands at every step, and stays on one.
+split (each piece writes its own outputs). The record CSV's batches of rows are formatted
+on two threads and written in order (:func:`map_in_two_threads`): 0.13-0.15 s on one
+thread, 0.10-0.13 s on two, for a 20-minute record at 200 Hz (measured; an earlier
+measurement found two threads slower while OpenBLAS's idle threads spun on the second
+core, which the command line now prevents). The modal recursion, many small array steps,
+stays on one thread: the GIL changes hands at every step.
 """
 
 from __future__ import annotations
@@ -14,15 +17,20 @@ from __future__ import annotations
 import functools
 import os
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import AbstractContextManager
 from typing import Any, TypeVar
 
-__all__ = ["available_cores", "for_each_in_two_threads", "in_two_threads", "one_blas_thread"]
+__all__ = ["available_cores", "for_each_in_two_threads", "in_two_threads", "map_in_two_threads",
+           "one_blas_thread"]
 
 First = TypeVar("First")
 Second = TypeVar("Second")
 Item = TypeVar("Item")
+Result = TypeVar("Result")
+
+_AHEAD = 2
+"""Results the helper of :func:`map_in_two_threads` may hold before the caller takes them."""
 
 
 def available_cores() -> int:
@@ -115,6 +123,76 @@ def for_each_in_two_threads(work: Callable[[Item], object], items: Sequence[Item
         share(items)()
         return
     in_two_threads(share(items[0::2]), share(items[1::2]))
+
+
+def map_in_two_threads(work: Callable[[Item], Result],
+                       items: Sequence[Item]) -> Iterator[Result]:
+    """``work(item)`` for every item, in order; alternate items computed on a helper thread.
+
+    The ordered form of :func:`for_each_in_two_threads`, for work whose results are used in
+    order (the blocks of a record CSV, written as they come): the caller computes the even
+    items while the helper computes the odd ones, at most :data:`_AHEAD` results ahead of
+    the caller (the memory held stays bounded). A failure of either thread is raised in
+    the caller, and closing the iterator early (or an exception in the caller's loop)
+    stops the helper after its current item. With fewer than two items, or one core,
+    everything runs in the caller.
+
+    Parameters
+    ----------
+    work : callable
+        Called once per item; independent of the others.
+    items : sequence
+        What to work on.
+
+    Yields
+    ------
+    object
+        ``work(items[0])``, ``work(items[1])``, …
+    """
+    if len(items) < 2 or available_cores() < 2:
+        for item in items:
+            yield work(item)
+        return
+    stop = threading.Event()
+    room = threading.Semaphore(_AHEAD)
+    done = threading.Condition()
+    results: dict[int, tuple[bool, Any]] = {}
+
+    def helper_work() -> None:
+        for index in range(1, len(items), 2):
+            while not room.acquire(timeout=0.05):
+                if stop.is_set():
+                    return
+            if stop.is_set():
+                return
+            try:
+                outcome: tuple[bool, Any] = (True, work(items[index]))
+            except BaseException as exc:  # re-raised in the calling thread
+                outcome = (False, exc)
+            with done:
+                results[index] = outcome
+                done.notify()
+            if not outcome[0]:
+                return
+
+    helper = threading.Thread(target=helper_work, name="railride-helper", daemon=True)
+    helper.start()
+    try:
+        for index, item in enumerate(items):
+            if index % 2 == 0:
+                yield work(item)
+                continue
+            with done:
+                while index not in results:
+                    done.wait()
+                ok, value = results.pop(index)
+            room.release()
+            if not ok:
+                raise value
+            yield value
+    finally:
+        stop.set()
+        helper.join()
 
 
 @functools.cache

@@ -42,6 +42,7 @@ import numpy as np
 
 from railride import validation
 from railride.errors import ParameterError
+from railride.threads import map_in_two_threads
 
 __all__ = ["CSV_NUMBER_FORMAT", "RECORD_DIGITS", "check_output", "format_record_rows",
            "safe_output",
@@ -63,8 +64,8 @@ _RECORD_ROWS_PER_BLOCK = 4096
 in the cache and in the allocator's free lists: larger blocks measured slower)."""
 
 _RECORD_BLOCKS_PER_WRITE = 8
-"""Blocks formatted and written by one ``write`` (a helper thread for half of them was
-measured slower: the GIL changes hands at every one of the formatting's small steps)."""
+"""Blocks per batch: the batches are formatted on two threads (alternately by the caller
+and a helper, :func:`railride.threads.map_in_two_threads`) and written in order."""
 
 _RECORD_WIDTH = 24
 """Bytes reserved per number by :func:`format_record_rows`: sign, digit, point, pad,
@@ -404,43 +405,44 @@ _EXPONENT_OFFSET = 400
 def _record_tables() -> dict[str, np.ndarray]:
     """Look-up tables of :func:`format_record_rows` (built once, at import, by numpy).
 
-    ``lead``: the word "-d." + pad for the leading digit d; ``groups``: the four ASCII
+    ``lead``: the word pad + "-d." for the leading digit d; ``groups``: the four ASCII
     digits of 0000…9999; ``zeros``: their trailing zeros (4 for 0000); ``exponent``: the
-    word "e±ht" and ``ones``: the last exponent digit, for exponents −400…400; ``powers``:
-    10^k [-], k = −400…400 (0 and inf beyond the double range); ``keep``: which of the 24
-    bytes of a number are written, for each (sign, fraction digits 0…12, 3-digit exponent)
-    and for zero.
+    word "e±to" (or "e±ht" for a three-digit exponent) and ``ones``: the last exponent
+    digit, for exponents −400…400; ``powers``: 10^k [-], k = −400…400 (0 and inf beyond
+    the double range); ``keep``: which of the 24 bytes of a number are written, for each
+    (sign, fraction digits 0…12, 3-digit exponent) and for zero.
     """
     numbers = np.arange(10000)
     digits = np.stack([numbers // 1000, numbers // 100 % 10, numbers // 10 % 10, numbers % 10],
                       axis=1).astype(np.uint8) + ord("0")
-    zeros = np.zeros(10000, dtype=np.int64)
+    zeros = np.zeros(10000, dtype=np.int8)
     zeros[0] = 4
     for k, step in ((1, 10), (2, 100), (3, 1000)):
         zeros[(numbers % step == 0) & (numbers != 0)] = k
     exponents = np.arange(-_EXPONENT_OFFSET, _EXPONENT_OFFSET + 1)
     size = np.abs(exponents)
-    exponent = np.array([_word(b"e" + (b"-" if v < 0 else b"+") + bytes([48 + a // 100 % 10,
-                                                                         48 + a // 10 % 10]))
+    exponent = np.array([_word(b"e" + (b"-" if v < 0 else b"+") + bytes(
+        [48 + a // 100 % 10, 48 + a // 10 % 10] if a >= 100 else [48 + a // 10 % 10, 48 + a % 10]))
                          for v, a in zip(exponents, size, strict=True)], dtype=np.uint32)
     with np.errstate(over="ignore", under="ignore"):
         powers = 10.0 ** exponents.astype(float)
-    # byte layout: 0 '-', 1 digit, 2 '.', 3 pad, 4-15 fraction, 16-19 "e±ht", 20 o, 21 ','
+    # byte layout: 0 pad, 1 '-', 2 digit, 3 '.', 4-15 fraction, 16-19 "e±to" (or "e±ht"),
+    # 20 ',' (or the exponent's last digit o), 21 ',': a number's bytes are one run, unless
+    # its fraction has trailing zeros (a boolean index copies a run at a time)
     keep = np.zeros((2, 13, 2, _RECORD_WIDTH), dtype=bool)
     for negative in (0, 1):
         for fraction in range(13):
             for big in (0, 1):
                 row = keep[negative, fraction, big]
-                row[0] = bool(negative)
-                row[1] = True
-                row[2] = fraction > 0
+                row[1] = bool(negative)
+                row[2] = True
+                row[3] = fraction > 0
                 row[4:4 + fraction] = True
-                row[16:18] = True
-                row[18] = bool(big)
-                row[19:22] = True
+                row[16:21] = True
+                row[21] = bool(big)
     zero = np.zeros((1, _RECORD_WIDTH), dtype=bool)
-    zero[0, [1, 21]] = True
-    return {"lead": np.array([_word(b"-" + bytes([48 + d]) + b". ") for d in range(10)],
+    zero[0, [2, 20]] = True
+    return {"lead": np.array([_word(b" -" + bytes([48 + d]) + b".") for d in range(10)],
                              dtype=np.uint32),
             "groups": np.ascontiguousarray(digits).view(np.uint32).ravel(), "zeros": zeros,
             "exponent": exponent, "ones": (size % 10 + ord("0")).astype(np.uint8),
@@ -469,6 +471,11 @@ def format_record_rows(data: np.ndarray) -> bytes:
     bytes
         The rows, numbers separated by ``,``, each row ended by a line feed.
     """
+    return _record_text(data).tobytes()
+
+
+def _record_text(data: np.ndarray) -> np.ndarray:
+    """The text of :func:`format_record_rows` as a uint8 array (written without a copy)."""
     tables = _TABLES
     cols = data.shape[1]
     x = np.ascontiguousarray(data, dtype=float).ravel()
@@ -503,9 +510,12 @@ def format_record_rows(data: np.ndarray) -> bytes:
     words[:, 2] = np.take(groups, g2)
     words[:, 3] = np.take(groups, g3)
     words[:, 4] = np.take(tables["exponent"], index)
-    buf[:, 20] = np.take(tables["ones"], index)
-    buf[:, 21] = ord(",")
-    buf[cols - 1::cols, 21] = ord("\n")  # the last number of each row
+    for column in (20, 21):
+        buf[:, column] = ord(",")
+        buf[cols - 1::cols, column] = ord("\n")  # the last number of each row
+    big = np.abs(e) >= 100
+    if big.any():  # e±ht: the last digit before the separator
+        buf[big, 20] = np.take(tables["ones"], index[big])
     # fraction digits kept: 12 minus the trailing zeros of the groups g1 g2 g3
     zeros = tables["zeros"]
     dropped = np.take(zeros, g3)
@@ -513,15 +523,18 @@ def format_record_rows(data: np.ndarray) -> bytes:
     if empty.any():
         dropped[empty] += np.take(zeros, g2[empty]) + (g2[empty] == 0) * np.take(
             zeros, g1[empty])
-    code = (x < 0.0) * 26  # ((negative * 13 + fraction) * 2 + 3-digit exponent)
-    code += 24
-    code -= 2 * dropped
-    code += np.abs(e) >= 100
+    # the row of the keep table: (negative * 13 + fraction) * 2 + 3-digit exponent, in int8
+    code = (x < 0.0).view(np.int8) * np.int8(26)
+    code += np.int8(24)
+    code -= dropped
+    code -= dropped
+    code += big
     if has_zero:
         code[zero] = 2 * 13 * 2
-        buf[zero, 1] = ord("0")
+        buf[zero, 2] = ord("0")
     keep = np.take(tables["keep"], code, axis=0)
-    return np.compress(keep.ravel(), buf.ravel()).tobytes()
+    # a boolean index copies each run of kept bytes at once (np.compress lists the indices)
+    return buf.ravel()[keep.ravel()]
 
 
 def _mantissa(a: np.ndarray, e: np.ndarray) -> np.ndarray:
@@ -571,11 +584,19 @@ def _write_record_rows(handle: IO[str] | IO[bytes], header: Sequence[str],
     handle.write(first.decode("utf-8") if text else first)  # type: ignore[arg-type]
     rows = _RECORD_ROWS_PER_BLOCK
     batch = rows * _RECORD_BLOCKS_PER_WRITE
-    for start in range(0, data.shape[0], batch):
-        blocks = [data[i:i + rows] for i in range(start, min(start + batch, data.shape[0]),
-                                                  rows)]
-        chunk = b"".join([format_record_rows(block) for block in blocks])
-        handle.write(chunk.decode("ascii") if text else chunk)  # type: ignore[arg-type]
+
+    def formatted(start: int) -> list[np.ndarray]:
+        stop = min(start + batch, data.shape[0])
+        return [_record_text(data[i:i + rows]) for i in range(start, stop, rows)]
+
+    # the batches formatted on two threads, written in order as they come
+    for blocks in map_in_two_threads(formatted, range(0, data.shape[0], batch)):
+        if text:
+            joined = b"".join([block.tobytes() for block in blocks]).decode("ascii")
+            handle.write(joined)  # type: ignore[call-overload]
+        else:
+            for block in blocks:
+                handle.write(memoryview(block))  # type: ignore[arg-type]
 
 
 def write_record_csv(path: str | os.PathLike[str],
