@@ -93,9 +93,13 @@ def turns(integers: NDArray[np.int64], ratio: Fraction) -> NDArray[np.float64]:
     return total
 
 
-def _unit(turn: NDArray[np.float64]) -> NDArray[np.complex128]:
-    """exp(2πi·turn), the turn folded to [−1/2, 1/2) first (a smaller argument) [-]."""
-    angle = 2.0 * math.pi * (turn - np.floor(turn + 0.5))
+def _unit(turn: NDArray[np.float64], sign: float = 1.0) -> NDArray[np.complex128]:
+    """exp(±2πi·turn), the turn folded to [−1/2, 1/2) first (a smaller argument) [-].
+
+    ``sign=-1`` gives the exact complex conjugate (cos is even and sin odd in libm too).
+    """
+    angle = turn - np.floor(turn + 0.5)
+    angle *= sign * 2.0 * math.pi
     out = np.empty(angle.shape, dtype=np.complex128)
     out.real = np.cos(angle)
     out.imag = np.sin(angle)
@@ -161,30 +165,49 @@ def uniform_harmonic_sums(
     per_sample = Fraction(omega_0) * Fraction(sample_step_m) / two_pi  # Ω₀ ds in turns
     k = np.arange(k_count, dtype=np.int64)
     wavenumber = omega_0 + step * k.astype(np.float64)  # Ω_k for the slope's factor
-    chirp_k = _unit(turns(k * k, half_chirp))
     length = fft_length(count + k_count - 1)
     if length > max(MAX_FFT_LENGTH, fft_length(4 * k_count)):
         length = max(MAX_FFT_LENGTH, fft_length(4 * k_count))
     block = length - k_count + 1
-    # u_k exp(iβk²/2) per row: c_k exp(iΩ_k b_j) without the n-dependent factors
-    inputs = []
-    for b in starts:
-        start = Fraction(float(b))
-        offset = _unit(turns(k, Fraction(step) * start / two_pi))
-        offset *= complex(np.exp(2j * math.pi * float(
-            (Fraction(omega_0) * start / two_pi) % 1)))
-        u = coefficients * offset
-        u *= chirp_k
-        inputs.append(u)
+
+    def row_inputs() -> list[NDArray[np.complex128]]:
+        """u_k exp(iβk²/2) per row: c_k exp(iΩ_k b_j) without the n-dependent factors."""
+        chirp_k = _unit(turns(k * k, half_chirp))
+        inputs = []
+        for b in starts:
+            start = Fraction(float(b))
+            offset = _unit(turns(k, Fraction(step) * start / two_pi))
+            offset *= complex(np.exp(2j * math.pi * float(
+                (Fraction(omega_0) * start / two_pi) % 1)))
+            u = coefficients * offset
+            u *= chirp_k
+            inputs.append(u)
+        return inputs
+
+    def kernel_spectrum(n0: int) -> NDArray[np.complex128]:
+        """FFT of exp(−iβm²/2), m = n0 − (K − 1) … n0 + block − 1, at index m − n0 mod L."""
+        m = np.arange(n0, n0 + length, dtype=np.int64)  # m in the order of index m − n0
+        m[length - (k_count - 1):] -= length
+        m *= m
+        return np.fft.fft(_unit(turns(m, half_chirp), -1.0))
+
+    def output_phase(n0: int, n1: int) -> NDArray[np.complex128]:
+        """exp(i(βn²/2 + Ω₀ n ds)) at the block's outputs n0 … n1 − 1."""
+        n = np.arange(n0, n1, dtype=np.int64)
+        return _unit(turns(n * n, half_chirp) + turns(n, per_sample))
+
     slope_factor = 1j * wavenumber
+    inputs: list[NDArray[np.complex128]] = []
     for n0 in range(0, count, block):
         n1 = min(n0 + block, count)
-        # kernel exp(−iβm²/2), m = n0 − (K − 1) … n0 + block − 1, at index m − n0 mod L
-        m = np.arange(n0 - (k_count - 1), n0 + length - (k_count - 1), dtype=np.int64)
-        kernel = np.conj(_unit(turns(m * m, half_chirp)))
-        kernel = np.fft.fft(np.roll(kernel, -(k_count - 1)))
-        n = np.arange(n0, n1, dtype=np.int64)
-        out_phase = _unit(turns(n * n, half_chirp) + turns(n, per_sample))
+
+        def phases(n0: int = n0, n1: int = n1) -> NDArray[np.complex128]:
+            if not inputs:
+                inputs.extend(row_inputs())
+            return output_phase(n0, n1)
+
+        # the kernel's transform beside the inputs' and outputs' phases (independent)
+        kernel, out_phase = in_two_threads(partial(kernel_spectrum, n0), phases)
 
         def convolve(rows: range, n0: int = n0, n1: int = n1, kernel: NDArray[np.complex128]
                      = kernel, out_phase: NDArray[np.complex128] = out_phase) -> None:
