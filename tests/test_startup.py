@@ -93,3 +93,44 @@ def test_a_comfort_map_loads_no_interpolation_optimisation_or_statistics(tmp_pat
                                "scipy.signal", "scipy.stats", "matplotlib", "pint", "pandas",
                                "dask") if loaded(modules, p))
     assert heavy == []
+
+
+_BLAS_PROBE = """
+import json, os, sys
+from railride.cli import main
+status = main(sys.argv[1:])
+from threadpoolctl import threadpool_info
+blas = [p["num_threads"] for p in threadpool_info() if p["internal_api"] == "openblas"]
+print("\\n" + json.dumps({"env": os.environ.get("OPENBLAS_NUM_THREADS"), "blas": blas}),
+      file=sys.stderr)
+sys.exit(status)
+"""
+
+
+@pytest.mark.parametrize(("preset", "expected"), [(None, 1), ("2", 2)])
+def test_the_command_line_runs_openblas_on_one_thread_unless_told(tmp_path: Path, preset,
+                                                                   expected) -> None:
+    # OpenBLAS's idle threads spin after each product on the cores the helper thread needs;
+    # the command line starts it with one thread, and a user's own setting wins
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    env["PYTHONPATH"] = SRC + os.pathsep + os.environ.get("PYTHONPATH", "")
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    run = subprocess.run([sys.executable, "-c", _BLAS_PROBE, "modes"], capture_output=True,
+                         text=True, cwd=tmp_path, env=env, timeout=60, check=False)
+    assert run.returncode == 0, run.stderr
+    found = json.loads(run.stderr.strip().splitlines()[-1])
+    assert found["env"] == str(expected)
+    if found["blas"]:  # numpy's OpenBLAS (absent where numpy uses another BLAS)
+        assert all(n == min(expected, os.cpu_count() or 1) for n in found["blas"]), found
+
+
+def test_the_command_line_leaves_blas_alone_where_numpy_is_loaded_already() -> None:
+    # called from a program that imported numpy first (a script, a test): no change
+    probe = ("import os, numpy; os.environ.pop('OPENBLAS_NUM_THREADS', None)\n"
+             "from railride.cli import main; main(['--version'])\n"
+             "print(os.environ.get('OPENBLAS_NUM_THREADS'))")
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         env=env, timeout=60, check=True)
+    assert run.stdout.strip().splitlines()[-1] == "None"

@@ -13,6 +13,7 @@ comes from :data:`COMMANDS` without importing any of them.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 import warnings
 
@@ -92,6 +93,11 @@ def main(argv: list[str] | None = None) -> int:
     calls railride with an empty command fails instead of reading help as data.
     """
     args = sys.argv[1:] if argv is None else list(argv)
+    if "numpy" not in sys.modules:  # the process's entry point: numpy not loaded yet
+        # OpenBLAS on one thread unless the user chose otherwise: railride's matrices are
+        # small, and OpenBLAS's idle threads spin for a while after each product, on the
+        # cores railride's own helper thread needs (9 % of simulate's CPU, measured)
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     with warnings.catch_warnings():
         # A command line reports railride's warnings (AccuracyWarning and the other
         # UserWarnings) as one line each, whatever filters the caller set (a test run with
