@@ -73,3 +73,29 @@ def test_blocks_write_the_table_in_order(tmp_path, monkeypatch, rows, cores):
     stream = io.StringIO()
     write_record_table(stream, table)
     assert stream.getvalue() == expected.decode("ascii")
+
+
+@pytest.mark.parametrize("writer", ["csv", "stream", "parquet"])
+@pytest.mark.parametrize(("column", "message"), [
+    (np.full(5, np.nan), r"column 'a_m_s2' = nan at index 0: expected finite"),  # all NaN
+    (np.array([0.0, 1.0, np.inf, np.nan, 2.0]), r"column 'a_m_s2' = inf at index 2"),
+    (np.array([0.0, -np.inf, 1.0, 1.0, 1.0]), r"column 'a_m_s2' = -inf at index 1"),
+    (np.ones((5, 2)), r"column shapes = \[\(5,\), \(5, 2\)\]: expected one 1-D array"),
+])
+def test_a_record_with_a_nan_an_infinity_or_a_2d_column_is_refused_unwritten(
+        tmp_path, writer, column, message):
+    # an all-NaN column once reached the formatter (an IndexError from a NaN exponent):
+    # the record formats have no "not computed" column, every value must be finite
+    from railride.errors import ParameterError
+    from railride.io.files import write_parquet
+
+    table = {"time_s": np.arange(5) / 200.0, "a_m_s2": column}
+    path = tmp_path / ("r.parquet" if writer == "parquet" else "r.csv")
+    stream = io.StringIO()
+    write = {"csv": lambda: write_record_csv(path, table),
+             "stream": lambda: write_record_table(stream, table),
+             "parquet": lambda: write_parquet(path, table)}[writer]
+    with pytest.raises(ParameterError, match=message):
+        write()
+    assert not path.exists() and stream.getvalue() == ""
+    assert list(tmp_path.iterdir()) == []

@@ -303,6 +303,35 @@ def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
     return data
 
 
+def _record_columns(header: Sequence[str], columns: Sequence[np.ndarray]) -> list[np.ndarray]:
+    """The columns of a record as 1-D float64 arrays, checked, without stacking them.
+
+    Equal lengths, one per name, every value finite (a column of NaN included: the record
+    formats have no "not computed"); the error names the first column holding a NaN or an
+    infinity and its first such row, as :func:`_as_data` does.
+    """
+    lengths = [len(c) for c in columns]
+    if len(set(lengths)) != 1:
+        raise validation.error("columns", columns, "one or more columns of equal lengths",
+                               hint=f"their lengths are {lengths}")
+    if len(header) != len(columns):
+        raise validation.error("header", list(header), f"one name per column ({len(columns)})")
+    arrays = [np.ascontiguousarray(c, dtype=np.float64) for c in columns]
+    shapes = [a.shape for a in arrays]
+    if any(len(shape) != 1 for shape in shapes):
+        raise validation.error("column shapes", shapes, "one 1-D array (shape (n,)) per name")
+    for name, a in zip(header, arrays, strict=True):
+        finite = np.isfinite(a)
+        if not finite.all():
+            row = int(np.argmin(finite))
+            raise validation.error(
+                f"column {name!r}", float(a[row]),
+                "finite numbers (railride writes no NaN or infinity; the computation failed "
+                "there, e.g. a singular or overflowing solve for an extreme input)",
+                index=(row,))
+    return arrays
+
+
 def write_table(handle: IO[str], header: Sequence[str] | Mapping[str, np.ndarray],
                 columns: Sequence[np.ndarray] | None = None, *,
                 allow_infinite: Collection[str] = (), header_line: bool = True) -> None:
@@ -571,11 +600,11 @@ def write_record_table(handle: IO[str] | IO[bytes],
         infinity; nothing is written then.
     """
     header, columns = table_columns(header, columns)
-    _write_record_rows(handle, header, _as_data(header, columns))
+    _write_record_rows(handle, header, _record_columns(header, columns))
 
 
 def _write_record_rows(handle: IO[str] | IO[bytes], header: Sequence[str],
-                       data: np.ndarray) -> None:
+                       columns: Sequence[np.ndarray]) -> None:
     text = isinstance(handle, io.TextIOBase) or not isinstance(
         handle, (io.RawIOBase, io.BufferedIOBase))
     line = io.StringIO()
@@ -585,12 +614,17 @@ def _write_record_rows(handle: IO[str] | IO[bytes], header: Sequence[str],
     rows = _RECORD_ROWS_PER_BLOCK
     batch = rows * _RECORD_BLOCKS_PER_WRITE
 
+    n_rows = columns[0].size
+
     def formatted(start: int) -> list[np.ndarray]:
-        stop = min(start + batch, data.shape[0])
-        return [_record_text(data[i:i + rows]) for i in range(start, stop, rows)]
+        stop = min(start + batch, n_rows)
+        # the rows of a block stacked there (the whole table stacked at once was 15 MB more
+        # for a 20-minute record)
+        return [_record_text(np.column_stack([c[i:i + rows] for c in columns]))
+                for i in range(start, stop, rows)]
 
     # the batches formatted on two threads, written in order as they come
-    for blocks in map_in_two_threads(formatted, range(0, data.shape[0], batch)):
+    for blocks in map_in_two_threads(formatted, range(0, n_rows, batch)):
         if text:
             joined = b"".join([block.tobytes() for block in blocks]).decode("ascii")
             handle.write(joined)  # type: ignore[call-overload]
@@ -622,9 +656,9 @@ def write_record_csv(path: str | os.PathLike[str],
         As :func:`write_record_table`, before the file is created.
     """
     header, columns = table_columns(header, columns)
-    data = _as_data(header, columns)  # checked before the file is created
+    arrays = _record_columns(header, columns)  # checked before the file is created
     with safe_output(path, overwrite=overwrite, mode="wb") as handle:
-        _write_record_rows(handle, header, data)
+        _write_record_rows(handle, header, arrays)
 
 
 def write_parquet(path: str | os.PathLike[str],
@@ -656,12 +690,11 @@ def write_parquet(path: str | os.PathLike[str],
     import pyarrow.parquet as pq
 
     header, columns = table_columns(header, columns)
-    data = _as_data(header, columns)  # checked before the file is created
+    checked = _record_columns(header, columns)  # checked before the file is created
     # from_buffers, not pa.array/pa.table: those probe for pandas objects and import pandas
     # (~0.4 s); a float64 column is a plain buffer
-    arrays = [pa.Array.from_buffers(pa.float64(), data.shape[0],
-                                    [None, pa.py_buffer(np.ascontiguousarray(data[:, j]))])
-              for j in range(data.shape[1])]
+    arrays = [pa.Array.from_buffers(pa.float64(), column.size, [None, pa.py_buffer(column)])
+              for column in checked]
     table = pa.Table.from_arrays(arrays, names=list(header))
     if metadata:
         table = table.replace_schema_metadata({str(k): str(v) for k, v in metadata.items()})
