@@ -134,3 +134,14 @@ def test_the_command_line_leaves_blas_alone_where_numpy_is_loaded_already() -> N
     run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          env=env, timeout=60, check=True)
     assert run.stdout.strip().splitlines()[-1] == "None"
+
+
+@pytest.mark.parametrize("args", [["modes"], ["--version"], ["no-such-command"]])
+def test_the_collector_is_on_again_after_the_command_line(args: list[str]) -> None:
+    # main() holds the cyclic collector off while a command's modules are imported
+    probe = ("import gc, sys\nfrom railride.cli import main\n"
+             f"main({args!r})\nprint('\\n', gc.isenabled())")
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         env=env, timeout=60, check=True)
+    assert run.stdout.strip().splitlines()[-1].strip() == "True"

@@ -12,6 +12,7 @@ comes from :data:`COMMANDS` without importing any of them.
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import sys
@@ -67,6 +68,7 @@ class _LazyGroup(click.Group):
         if cmd_name not in COMMANDS:
             return None
         module = importlib.import_module(f"railride.cli.{COMMANDS[cmd_name][0]}")
+        _resume_collector()
         return next((c for c in module.COMMANDS if c.name == cmd_name), None)
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
@@ -98,13 +100,42 @@ def main(argv: list[str] | None = None) -> int:
         # small, and OpenBLAS's idle threads spin for a while after each product, on the
         # cores railride's own helper thread needs (9 % of simulate's CPU, measured)
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+        _pause_collector()
     with warnings.catch_warnings():
         # A command line reports railride's warnings (AccuracyWarning and the other
         # UserWarnings) as one line each, whatever filters the caller set (a test run with
         # -W error, an embedding script): they are part of the command's output.
         warnings.filterwarnings("default", category=UserWarning)
         warnings.showwarning = show_warning
-        return _run(args)
+        try:
+            return _run(args)
+        finally:
+            _resume_collector()  # if no command was imported (--version, a usage error)
+
+
+_collector_paused: list[bool] = []
+"""Non-empty while :func:`_pause_collector` holds the cyclic garbage collector off."""
+
+
+def _pause_collector() -> None:
+    """Hold the cyclic garbage collector off while the command's modules are imported.
+
+    Importing numpy and a command's modules creates some 100,000 objects and no garbage
+    cycles worth collecting; the collector's passes over them were 10-15 ms of a command's
+    start-up (measured). Resumed by :func:`_resume_collector` once the command is
+    imported; left alone if the caller had switched it off.
+    """
+    if gc.isenabled():
+        gc.disable()
+        _collector_paused.append(True)
+
+
+def _resume_collector() -> None:
+    """Switch the collector back on, the objects of the imports frozen (never scanned)."""
+    if _collector_paused:
+        _collector_paused.clear()
+        gc.freeze()
+        gc.enable()
 
 
 def _run(args: list[str]) -> int:

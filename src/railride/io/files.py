@@ -480,6 +480,9 @@ def _record_tables() -> dict[str, np.ndarray]:
 
 _TABLES = _record_tables()
 
+_SEPARATORS = tuple(int(np.frombuffer(pair, dtype=np.uint16)[0]) for pair in (b",,", b"\n\n"))
+"""Bytes 20-21 of a number (",," or two line feeds) as the uint16 numpy stores them."""
+
 
 def format_record_rows(data: np.ndarray) -> bytes:
     r"""CSV rows of finite numbers with 13 significant digits, formatted by numpy at once.
@@ -539,9 +542,9 @@ def _record_text(data: np.ndarray) -> np.ndarray:
     words[:, 2] = np.take(groups, g2)
     words[:, 3] = np.take(groups, g3)
     words[:, 4] = np.take(tables["exponent"], index)
-    for column in (20, 21):
-        buf[:, column] = ord(",")
-        buf[cols - 1::cols, column] = ord("\n")  # the last number of each row
+    pairs = buf.view(np.uint16)  # bytes 20-21 as one uint16: two separators at once
+    pairs[:, 10] = _SEPARATORS[0]
+    pairs[cols - 1::cols, 10] = _SEPARATORS[1]  # the last number of each row
     big = np.abs(e) >= 100
     if big.any():  # e±ht: the last digit before the separator
         buf[big, 20] = np.take(tables["ones"], index[big])
@@ -549,9 +552,14 @@ def _record_text(data: np.ndarray) -> np.ndarray:
     zeros = tables["zeros"]
     dropped = np.take(zeros, g3)
     empty = g3 == 0
-    if empty.any():
-        dropped[empty] += np.take(zeros, g2[empty]) + (g2[empty] == 0) * np.take(
-            zeros, g1[empty])
+    if empty.any():  # whole arrays, not the subsets: 2x faster where a column is time
+        empty_too = np.take(zeros, g2)
+        empty_too *= empty
+        dropped += empty_too
+        empty &= g2 == 0
+        empty_too = np.take(zeros, g1)
+        empty_too *= empty
+        dropped += empty_too
     # the row of the keep table: (negative * 13 + fraction) * 2 + 3-digit exponent, in int8
     code = (x < 0.0).view(np.int8) * np.int8(26)
     code += np.int8(24)
