@@ -44,6 +44,9 @@ MAX_FFT_LENGTH = 1 << 20
 _PI = Fraction("3.14159265358979323846264338327950288419716939937510582097494459")
 """π to 63 digits: the phases' exact rationals are then good to far below 1e-30 [-]."""
 
+_FFT_OUT = int(np.__version__.split(".")[0]) >= 2
+"""numpy.fft takes ``out=`` (numpy 2.0 and later): the transforms then reuse one array."""
+
 _DIGIT_BITS = 18
 """Bits per digit of the integers in :func:`turns` (three digits cover 0 … 2^54) [-]."""
 
@@ -81,15 +84,25 @@ def turns(integers: NDArray[np.int64], ratio: Fraction) -> NDArray[np.float64]:
     scales = [1.0, 2.0**-_PIECE_BITS, 2.0 ** (-2 * _PIECE_BITS)]
     m = np.asarray(integers, dtype=np.int64)
     mask = (1 << _DIGIT_BITS) - 1
+    # in place, in four work arrays (fresh temporaries at each step page-faulted ~10 MB
+    # per call for a run's chirp); the same arithmetic
     total = np.zeros(m.shape)
+    digit = np.empty(m.shape)
+    product = np.empty(m.shape)
+    whole = np.empty(m.shape)
+    bits = whole.view(np.int64)  # the digit's integer, before whole is needed
     for d in range(3):
-        digit = ((m >> (_DIGIT_BITS * d)) & mask).astype(np.float64) * 2.0 ** (_DIGIT_BITS * d)
+        np.right_shift(m, _DIGIT_BITS * d, out=bits)
+        np.bitwise_and(bits, mask, out=bits)
+        digit[...] = bits
+        digit *= 2.0 ** (_DIGIT_BITS * d)
         if not digit.any():
             continue
         for part, scale in zip(pieces, scales, strict=True):
-            product = digit * (part * scale)  # exact for the first two pieces
-            total += product - np.floor(product)
-    total -= np.floor(total)
+            np.multiply(digit, part * scale, out=product)  # exact for the first two pieces
+            product -= np.floor(product, out=whole)        # its fractional part, exact
+            total += product
+    total -= np.floor(total, out=whole)
     return total
 
 
@@ -98,11 +111,13 @@ def _unit(turn: NDArray[np.float64], sign: float = 1.0) -> NDArray[np.complex128
 
     ``sign=-1`` gives the exact complex conjugate (cos is even and sin odd in libm too).
     """
-    angle = turn - np.floor(turn + 0.5)
+    angle = np.add(turn, 0.5)
+    np.floor(angle, out=angle)
+    np.subtract(turn, angle, out=angle)
     angle *= sign * 2.0 * math.pi
     out = np.empty(angle.shape, dtype=np.complex128)
-    out.real = np.cos(angle)
-    out.imag = np.sin(angle)
+    np.cos(angle, out=out.real)
+    np.sin(angle, out=out.imag)
     return out
 
 
@@ -189,7 +204,8 @@ def uniform_harmonic_sums(
         m = np.arange(n0, n0 + length, dtype=np.int64)  # m in the order of index m − n0
         m[length - (k_count - 1):] -= length
         m *= m
-        return np.fft.fft(_unit(turns(m, half_chirp), -1.0))
+        kernel = _unit(turns(m, half_chirp), -1.0)
+        return np.fft.fft(kernel, out=kernel) if _FFT_OUT else np.fft.fft(kernel)
 
     def output_phase(n0: int, n1: int) -> NDArray[np.complex128]:
         """exp(i(βn²/2 + Ω₀ n ds)) at the block's outputs n0 … n1 − 1."""
@@ -211,11 +227,23 @@ def uniform_harmonic_sums(
 
         def convolve(rows: range, n0: int = n0, n1: int = n1, kernel: NDArray[np.complex128]
                      = kernel, out_phase: NDArray[np.complex128] = out_phase) -> None:
+            # one work array per thread, transformed in place where numpy allows (2.0 and
+            # later): fresh arrays for each transform were ~40 MB of page faults per run
+            work = np.empty(length, dtype=np.complex128)
+            weighted = np.empty(k_count, dtype=np.complex128)
             for row in rows:
-                for target, u in ((eta, inputs[row]), (slope, inputs[row] * slope_factor)):
-                    spectrum = np.fft.fft(u, n=length)
-                    spectrum *= kernel
-                    y = np.fft.ifft(spectrum)[: n1 - n0]
+                np.multiply(inputs[row], slope_factor, out=weighted)
+                for target, u in ((eta, inputs[row]), (slope, weighted)):
+                    if _FFT_OUT:
+                        work[:k_count] = u
+                        work[k_count:] = 0.0
+                        np.fft.fft(work, out=work)
+                        work *= kernel
+                        y = np.fft.ifft(work, out=work)[: n1 - n0]
+                    else:
+                        spectrum = np.fft.fft(u, n=length)
+                        spectrum *= kernel
+                        y = np.fft.ifft(spectrum)[: n1 - n0]
                     y *= out_phase
                     target[row, n0:n1] = y.real
 
