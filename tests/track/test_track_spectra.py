@@ -293,10 +293,12 @@ def test_csv_range_and_extrapolation(tmp_path: Path) -> None:
          r"line 2, column 2 \(PSD\) = '-1': expected a finite number > 0"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.2, 1\n0.1, 1\n",
          r"line 3, column 1 \(spatial frequency\) = '0.1': expected strictly increasing "
-         r"frequencies; it is below the previous value 0.2 \(line 2\)"),
+         r"frequencies, each more than a relative 1e-06 above the previous; it is below the "
+         r"previous value 0.2 \(line 2\)"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1\n0.1, 2\n",
          r"line 3, column 1 \(spatial frequency\) = '0.1': expected strictly increasing "
-         r"frequencies; it duplicates the previous value"),
+         r"frequencies, each more than a relative 1e-06 above the previous; it duplicates "
+         r"the previous value"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1\n", r"data rows = 1: expected at least 2"),
         ("f [rad/m], S [m^2/(rad/m)]\n0.1, 1, 3\n", r"line 2 = '0.1, 1, 3': expected 2 cells "
                                                     r"\(spatial frequency, PSD\); it has 3"),

@@ -84,6 +84,13 @@ TABLE_WAVENUMBER_RANGE_RAD_M: Final[tuple[float, float]] = (1.0e-6, 1.0e6)
 """Wavenumbers a track table may hold: wavelengths 6.3 µm to 6,300 km, far beyond any
 track measurement either way, so that only a unit mistake is refused [rad m⁻¹]."""
 
+TABLE_MIN_RELATIVE_STEP: Final[float] = 1.0e-6
+"""Smallest relative step between consecutive spatial frequencies of a table [-]: the
+log-log slope of a segment is ``Δln S / Δln Omega``, and two rows 1 ulp apart gave a slope
+of 10^15 whose rounding made the spectrum infinite and its variance NaN (found by the fuzz
+test). 1e-6 allows a million rows per factor e of wavenumber, far denser than any
+measured spectrum, and keeps the slope below 10^9 for any plausible PSD ratio."""
+
 TABLE_MAX_OCTAVE_VARIANCE_M2: Final[float] = 1.0
 """Largest ``S(Omega) Omega / pi`` a table may hold: the variance of the irregularity per
 unit of ln(Omega), about its share in a band of a factor e in wavelength. 1 m² (1 m RMS)

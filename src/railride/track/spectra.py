@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from railride import validation as check
 from railride.errors import AccuracyWarning
+from railride.track.constants import TABLE_MIN_RELATIVE_STEP
 
 __all__ = [
     "DEFAULT_WAVELENGTH_BAND_M",
@@ -547,6 +548,13 @@ class TabulatedSpectrum(TrackSpectrum):
             raise check.error("psd_table_m2_rad_m", self.psd_table_m2_rad_m,
                               f"as many PSD values as wavenumbers ({x.size})",
                               hint=f"got {y.size}")
+        close = x[1:] <= x[:-1] * (1.0 + TABLE_MIN_RELATIVE_STEP)  # a log-log slope overflows
+        if close.any():
+            i = int(np.argmax(close)) + 1
+            raise check.error("wavenumber_table_rad_m", float(x[i]),
+                              f"wavenumbers each more than a relative {TABLE_MIN_RELATIVE_STEP:g}"
+                              " above the previous", unit="rad/m", index=(i,),
+                              hint=f"the previous is {float(x[i - 1])!r} rad/m")
         x, y = x.copy(), y.copy()
         x.setflags(write=False)
         y.setflags(write=False)
@@ -636,8 +644,16 @@ class TabulatedSpectrum(TrackSpectrum):
         index = self._segment_index(omega)
         x, y = self.wavenumber_table_rad_m, self.psd_table_m2_rad_m
         slopes: NDArray[np.float64] = self._slopes  # type: ignore[attr-defined]
-        with np.errstate(divide="ignore", over="ignore"):
-            value = y[index] * np.power(omega / x[index], slopes[index])
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            value = np.array(y[index] * np.power(omega / x[index], slopes[index]),
+                             dtype=np.float64)
+            # a steep segment from a tiny value (5e-324 to 1e-12 over a factor 2: slope
+            # 1034) overflows the power though the product is representable: in logs there
+            overflow = np.isinf(value) | np.isnan(value)
+            if overflow.any():
+                i = index[overflow]
+                value[overflow] = np.exp(np.log(y[i]) + slopes[i] * np.log(omega[overflow]
+                                                                           / x[i]))
         if self.extrapolate:
             return value
         return np.where(self._outside(omega), 0.0, value)
@@ -655,7 +671,16 @@ class TabulatedSpectrum(TrackSpectrum):
             q_safe = np.where(small, 1.0, q)
             # (r^q - 1)/q, and ln r in the limit q -> 0.
             ratio = np.where(small, log_r, np.expm1(q_safe * log_r) / q_safe)
-        return y[index] * x[index] * ratio
+            area = np.array(y[index] * x[index] * ratio, dtype=np.float64)
+            # as in _evaluate: r^q overflowing while y x r^q / q is representable (a steep
+            # segment from a tiny value), y x (r^q - 1)/q evaluated in logs
+            overflow = ~np.isfinite(area) & np.isfinite(log_r) & ~small
+            if overflow.any():
+                i = index[overflow]
+                scale = y[i] * x[i]
+                area[overflow] = (np.exp(q[overflow] * log_r[overflow] + np.log(scale))
+                                  - scale) / q[overflow]
+        return area
 
     def _antiderivative(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
         index = self._segment_index(omega)

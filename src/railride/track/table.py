@@ -282,11 +282,14 @@ def read_track_spectrum_csv(
             if not (math.isfinite(value) and value > 0.0):
                 raise check.error(place, cell, "a finite number > 0", kind=DataFileError)
             values.append(value)
-        if freq and values[0] <= freq[-1]:
-            relation = "duplicates" if values[0] == freq[-1] else "is below"
+        if freq and values[0] <= freq[-1] * (1.0 + const.TABLE_MIN_RELATIVE_STEP):
+            relation = ("duplicates" if values[0] == freq[-1] else "is below"
+                        if values[0] < freq[-1] else "is within a relative "
+                        f"{const.TABLE_MIN_RELATIVE_STEP:g} of")
             raise check.error(
                 f"{file}: line {line_no}, column 1 (spatial frequency)", cells[0],
-                "strictly increasing frequencies",
+                f"strictly increasing frequencies, each more than a relative "
+                f"{const.TABLE_MIN_RELATIVE_STEP:g} above the previous",
                 hint=f"it {relation} the previous value {freq[-1]!r} (line {previous_line})",
                 kind=DataFileError)
         freq.append(values[0])
