@@ -79,6 +79,50 @@ def test_a_unit_string_still_loads_pint(tmp_path: Path) -> None:
     status, modules = imported_by(["modes", str(vehicle)], tmp_path)
     assert status == 0
     assert loaded(modules, "pint")
+    # ... without dask (0.1 s), which pint loads for quantities of dask arrays
+    assert not loaded(modules, "dask")
+
+
+_PINT_PROBE = """
+import json, sys
+{before}
+from railride.units import to_si, unit_registry
+value = to_si("k", "300 kN/m", "N/m")
+import pint.compat
+import dask  # importable afterwards: the real module
+print("\\n" + json.dumps({{"value": value, "dask_support": pint.compat.HAS_DASK,
+                          "cache": str(unit_registry().cache_folder)}}), file=sys.stderr)
+"""
+
+
+@pytest.mark.parametrize(("command_line", "dask_support"), [(True, False), (False, True)])
+def test_pint_without_dask_only_in_the_command_lines_own_process(
+        tmp_path: Path, command_line: bool, dask_support: bool) -> None:
+    # a library user may use pint with dask arrays: only railride's own command-line
+    # process (railride.cli.main its entry) imports pint without dask
+    before = ("from railride.cli import main\nmain(['--version'])" if command_line
+              else "")
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", ""),
+           "XDG_CACHE_HOME": str(tmp_path / "cache")}
+    run = subprocess.run([sys.executable, "-c", _PINT_PROBE.format(before=before)],
+                         capture_output=True, text=True, env=env, timeout=60, check=False)
+    assert run.returncode == 0, run.stderr
+    found = json.loads(run.stderr.strip().splitlines()[-1])
+    assert found["value"] == 300000.0
+    assert found["dask_support"] is dask_support
+    assert found["cache"].startswith(str(tmp_path / "cache"))  # pint's own disk cache
+
+
+def test_an_unusable_pint_cache_folder_falls_back_to_parsing(tmp_path: Path) -> None:
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("a file where the cache folder should be", encoding="utf-8")
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", ""),
+           "XDG_CACHE_HOME": str(blocker)}
+    run = subprocess.run([sys.executable, "-c", _PINT_PROBE.format(before="")],
+                         capture_output=True, text=True, env=env, timeout=60, check=False)
+    assert run.returncode == 0, run.stderr
+    found = json.loads(run.stderr.strip().splitlines()[-1])
+    assert found["value"] == 300000.0 and found["cache"] == "None"
 
 
 def test_a_comfort_map_loads_no_interpolation_optimisation_or_statistics(tmp_path: Path

@@ -37,6 +37,11 @@ from railride.errors import (
 __version__ = "0.1.0"
 """The package version: the one source (pyproject.toml reads it from here)."""
 
+_command_line_process = False
+"""True once :func:`railride.cli.main` runs as the process's entry point (numpy not loaded
+before it): the process is then railride's own, and :func:`railride.units.unit_registry`
+may load pint without its dask support (0.1 s of import that railride never uses)."""
+
 # public name -> module that defines it, imported when the name is first used
 _LAZY: dict[str, str] = {
     # the vehicle

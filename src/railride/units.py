@@ -48,7 +48,7 @@ import math
 import re
 from functools import lru_cache
 from numbers import Real
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -95,13 +95,37 @@ _EXAMPLES = "e.g. '1.5', '300 kN/m', '15 kN*s/m', '1.97e6 kg m^2'"
 def unit_registry() -> pint.UnitRegistry:
     """Return the shared pint unit registry (created on first use).
 
-    pint is imported here, not at module level: it takes about 0.4 s to import (it pulls in
-    dask when installed) and only a quantity string with a unit needs it, so a vehicle
-    file of plain SI numbers, and every command that reads one, never loads it.
+    pint is imported here, not at module level: only a quantity string with a unit needs
+    it, so a vehicle file of plain SI numbers, and every command that reads one, never
+    loads it. Its cost, measured: the import 0.2 s (half of it dask, which pint loads when
+    installed, for quantities of dask arrays: in railride's own command-line process pint
+    is imported without it) and the registry 0.16 s, 0.03 s from pint's disk cache of
+    its parsed definitions (``cache_folder=":auto:"``, the user's cache folder; without
+    the cache if it cannot be used).
     """
-    import pint
+    pint = _import_pint()
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable or damaged cache: parse the definitions afresh
+        return pint.UnitRegistry()
 
-    return pint.UnitRegistry()
+
+def _import_pint() -> Any:
+    """``import pint``; in railride's command-line process without pint's dask support."""
+    import sys
+
+    import railride
+
+    if not railride._command_line_process or "dask" in sys.modules or "pint" in sys.modules:
+        import pint
+
+        return pint
+    sys.modules["dask"] = None  # type: ignore[assignment]  # find_spec("dask") -> None
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]  # a later "import dask" finds the real one
+    return pint
 
 
 class _UnitSyntaxError(Exception):

@@ -20,6 +20,7 @@ import warnings
 
 import click
 
+import railride
 from railride import __version__
 from railride.cli.common import one_line, show_warning
 from railride.errors import RailrideError
@@ -101,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
         # cores railride's own helper thread needs (9 % of simulate's CPU, measured)
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
         _pause_collector()
+        railride._command_line_process = True
     with warnings.catch_warnings():
         # A command line reports railride's warnings (AccuracyWarning and the other
         # UserWarnings) as one line each, whatever filters the caller set (a test run with
