@@ -135,7 +135,7 @@ def test_a_comfort_map_loads_no_interpolation_optimisation_or_statistics(tmp_pat
     assert loaded(modules, "railride.comfort.p95_over_speed")
     heavy = sorted(p for p in ("scipy.optimize", "scipy.interpolate", "scipy.sparse",
                                "scipy.signal", "scipy.stats", "matplotlib", "pint", "pandas",
-                               "dask") if loaded(modules, p))
+                               "dask", "tqdm") if loaded(modules, p))
     assert heavy == []
 
 
@@ -189,3 +189,45 @@ def test_the_collector_is_on_again_after_the_command_line(args: list[str]) -> No
     run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          env=env, timeout=60, check=True)
     assert run.stdout.strip().splitlines()[-1].strip() == "True"
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="a POSIX pseudo-terminal")
+@pytest.mark.parametrize("args", [["comfort", "--speed", "100:200:20", "--json"],
+                                  ["simulate", "--speed", "100", "--duration", "2", "--seed",
+                                   "1", "-o", "r.csv"]])
+def test_a_progress_bar_on_a_terminal_only(tmp_path: Path, args: list[str]) -> None:
+    # standard error a pipe: no bar, tqdm not imported; a terminal (a real pty): the bar
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    status, modules = imported_by(args, tmp_path)
+    assert status == 0 and not loaded(modules, "tqdm")
+    (tmp_path / "r.csv").unlink(missing_ok=True)
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    leader, follower = pty.openpty()
+    # a terminal of 80 columns (a new pty has 0: tqdm would draw a bar of no width)
+    fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 80, 0, 0))
+    try:
+        run = subprocess.run([sys.executable, "-m", "railride", *args], stdout=subprocess.PIPE,
+                             stderr=follower, cwd=tmp_path, env=env, timeout=120, check=False)
+        os.close(follower)
+        follower = -1
+        chunks = []
+        while True:
+            try:
+                chunk = os.read(leader, 65536)
+            except OSError:  # the terminal's other end is closed: all read
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+    finally:
+        if follower >= 0:
+            os.close(follower)
+        os.close(leader)
+    shown = b"".join(chunks).decode("utf-8", "replace")
+    assert run.returncode == 0, shown
+    assert ("ride comfort" if args[0] == "comfort" else "simulate:") in shown, shown
+    assert "100%" in shown, shown

@@ -45,7 +45,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from tqdm.auto import tqdm
 
 from railride import validation
 from railride.comfort import constants as cc
@@ -66,6 +65,7 @@ from railride.frequency.response import PartialResponse, PointResponse, partial_
 from railride.io.files import write_csv
 from railride.model.assembly import VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
+from railride.progress import progress_bar
 from railride.threads import one_blas_thread
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
@@ -721,8 +721,7 @@ class _RidePass:
                         for k, case in enumerate(cases):
                             kept[m.name][int(case)] = (f, block[k].copy())
 
-        bar = tqdm(total=speeds.size, disable=None if progress else True, unit="speed",
-                   desc="ride comfort")
+        bar = progress_bar(speeds.size, progress, unit="speed", desc="ride comfort")
         self.integrals = sums.run(speeds, window_quantiles if quantiles else None,
                                   on_progress=bar.update)
         bar.close()

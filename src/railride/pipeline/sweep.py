@@ -32,6 +32,7 @@ from railride.frequency.psd import track_wavenumber_warning
 from railride.io.files import safe_output, write_csv, write_table
 from railride.model.vehicle import SCHEMA, Vehicle
 from railride.pipeline.ride import RideComfort, ride_comfort
+from railride.progress import progress_bar
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
@@ -244,16 +245,13 @@ def sweep_results(vehicle: Vehicle, parameter: str, values: Sequence[float] | np
     vehicles = [vehicle.replace(**{parameter: as_value(v) if float(v).is_integer() else float(v)})
                 for v in vals]  # validates all first
     speeds = np.atleast_1d(check_speed(speeds_m_s)).astype(float).ravel()
-    from tqdm.auto import tqdm  # the progress bar only (0.1 s of start-up otherwise)
-
     from railride.pipeline import p95_over_values as over_values
 
     if over_values.shares_over_values(parameter, vals, speeds.size, options):
         # the EN 12299 estimate sampled across the values, a block of them at a time
         size = over_values.block_size(speeds.size, 3 + np.size(options.get("x_m", ())))
         size = -(-vals.size // -(-vals.size // size))        # equal blocks
-        bar = tqdm(total=vals.size, disable=None if progress else True, desc=parameter,
-                   unit="value")
+        bar = progress_bar(vals.size, progress, unit="value", desc=parameter)
         for start in range(0, vals.size, size):
             block = slice(start, start + size)
 
@@ -269,13 +267,15 @@ def sweep_results(vehicle: Vehicle, parameter: str, values: Sequence[float] | np
             yield from zip((float(v) for v in vals[block]), results, strict=True)
         bar.close()
         return
-    for value, v in zip(vals, tqdm(vehicles, disable=None if progress else True,
-                                   desc=parameter, unit="value"), strict=True):
+    bar = progress_bar(vals.size, progress, unit="value", desc=parameter)
+    for value, v in zip(vals, vehicles, strict=True):
         if speed_chunk is None or speeds.size <= speed_chunk:
             yield float(value), ride_comfort(v, speeds_m_s if speed_chunk is None else speeds,
                                              **options)
         else:
             yield float(value), _chunked(v, speeds, speed_chunk, options)
+        bar.update(1)
+    bar.close()
 
 
 def _chunked(vehicle: Vehicle, speeds: np.ndarray, chunk: int,

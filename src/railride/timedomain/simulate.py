@@ -46,10 +46,8 @@ from __future__ import annotations
 
 import math
 import re
-import sys
 import warnings
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -64,6 +62,7 @@ from railride.frequency.geometric_filter import (
 from railride.model import beam
 from railride.model.assembly import Subsystem, VehicleModel, assemble_model
 from railride.model.vehicle import Vehicle
+from railride.progress import progress_bar
 from railride.timedomain import integrator
 from railride.timedomain.general import general_channel, general_system
 from railride.timedomain.integrator import ModalRecursion, discretise
@@ -301,7 +300,7 @@ def _integrate(model: VehicleModel, fs_hz: float, n_total: int, n_skip: int,
     disp = np.zeros((x_out.size, n_keep))
     acc = np.zeros((x_out.size, n_keep))
     chunk = CHUNK_SAMPLES
-    with _progress_bar(n_total, progress) as bar:
+    with progress_bar(n_total, progress, unit="sample", desc="simulate") as bar:
         for k0 in range(0, n_total, chunk):
             k1 = min(k0 + chunk, n_total)
             eta, eta_dot = inputs(k0, k1)
@@ -329,28 +328,6 @@ def _advance_channels(channels: list[Channel], eta: np.ndarray, eta_dot: np.ndar
         u, ud = signs @ eta, signs @ eta_dot  # η± of eqs 17-18 with 1/4 (slip 1)
         outputs.append(recursion.advance(u, ud, sel))
     return outputs
-
-
-class _NoBar:
-    """Stands in for a tqdm bar when none is shown (tqdm is then not imported)."""
-
-    def __enter__(self) -> _NoBar:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    def update(self, n: int) -> None:
-        """Ignore progress."""
-
-
-def _progress_bar(total: int, progress: bool) -> Any:
-    """A tqdm bar on a terminal's standard error when ``progress``, else a silent stand-in."""
-    if not (progress and sys.stderr is not None and sys.stderr.isatty()):
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="sample", desc="simulate")
 
 
 def _check_profile_values(name: str, values: np.ndarray, expected: tuple[int, ...]) -> np.ndarray:
