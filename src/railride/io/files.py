@@ -278,14 +278,27 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
             raise
 
 
-def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
-             allow_infinite: Collection[str] = ()) -> np.ndarray:
+def _check_table_shape(header: Sequence[str], columns: Sequence[np.ndarray]) -> None:
+    """One or more columns of equal lengths, one name per column."""
     lengths = [len(c) for c in columns]
     if len(set(lengths)) != 1:
         raise validation.error("columns", columns, "one or more columns of equal lengths",
                                hint=f"their lengths are {lengths}")
     if len(header) != len(columns):
         raise validation.error("header", list(header), f"one name per column ({len(columns)})")
+
+
+def _not_finite(name: str, value: float, row: int) -> ParameterError:
+    """The error for a NaN or an infinity at ``row`` of column ``name``."""
+    return validation.error(
+        f"column {name!r}", value,
+        "finite numbers (railride writes no NaN or infinity; the computation failed "
+        "there, e.g. a singular or overflowing solve for an extreme input)", index=(row,))
+
+
+def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
+             allow_infinite: Collection[str] = ()) -> np.ndarray:
+    _check_table_shape(header, columns)
     data = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     bad = ~np.isfinite(data)
     if np.any(bad):
@@ -295,11 +308,7 @@ def _as_data(header: Sequence[str], columns: Sequence[np.ndarray],
         bad &= (nan & ~not_computed[None, :]) | (~nan & ~allowed[None, :])
     if np.any(bad):
         row, col = (int(i[0]) for i in np.nonzero(bad.T)[::-1])
-        raise validation.error(
-            f"column {header[col]!r}", float(data[row, col]),
-            "finite numbers (railride writes no NaN or infinity; the computation failed "
-            "there, e.g. a singular or overflowing solve for an extreme input)",
-            index=(row,))
+        raise _not_finite(header[col], float(data[row, col]), row)
     return data
 
 
@@ -310,12 +319,7 @@ def _record_columns(header: Sequence[str], columns: Sequence[np.ndarray]) -> lis
     formats have no "not computed"); the error names the first column holding a NaN or an
     infinity and its first such row, as :func:`_as_data` does.
     """
-    lengths = [len(c) for c in columns]
-    if len(set(lengths)) != 1:
-        raise validation.error("columns", columns, "one or more columns of equal lengths",
-                               hint=f"their lengths are {lengths}")
-    if len(header) != len(columns):
-        raise validation.error("header", list(header), f"one name per column ({len(columns)})")
+    _check_table_shape(header, columns)
     arrays = [np.ascontiguousarray(c, dtype=np.float64) for c in columns]
     shapes = [a.shape for a in arrays]
     if any(len(shape) != 1 for shape in shapes):
@@ -324,11 +328,7 @@ def _record_columns(header: Sequence[str], columns: Sequence[np.ndarray]) -> lis
         finite = np.isfinite(a)
         if not finite.all():
             row = int(np.argmin(finite))
-            raise validation.error(
-                f"column {name!r}", float(a[row]),
-                "finite numbers (railride writes no NaN or infinity; the computation failed "
-                "there, e.g. a singular or overflowing solve for an extreme input)",
-                index=(row,))
+            raise _not_finite(name, float(a[row]), row)
     return arrays
 
 
