@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railride import validation
-from railride.comfort.cubic_spline import cubic_spline_at
+from railride.spline import cubic_spline_at
 
 __all__ = ["CONTENT_FRACTION", "INITIAL_NODES", "NODES_PER_PERIOD", "P95_RTOL",
            "CorrectedProxy", "ExactAt", "corrected_proxy", "first_nodes",
@@ -163,7 +163,7 @@ def _splines_at(x: np.ndarray, ratio: np.ndarray, exact: np.ndarray, series: np.
                 at: np.ndarray) -> np.ndarray:
     """The spline through each series' nodes, at ``at`` (one x index per entry of series).
 
-    The not-a-knot cubic spline (:func:`railride.comfort.cubic_spline.cubic_spline_at`,
+    The not-a-knot cubic spline (:func:`railride.spline.cubic_spline_at`,
     scipy's CubicSpline without its import); series with the same nodes share one solve
     over their columns.
     """

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,9 +30,7 @@ from railride.errors import ParameterError, describe
 from railride.model import beam
 from railride.model.components import TabulatedMode
 from railride.model.vehicle import Vehicle
-
-if TYPE_CHECKING:
-    from scipy.interpolate import CubicSpline
+from railride.spline import NotAKnotSpline
 
 __all__ = ["SYMMETRY_TOLERANCE", "CarbodyMode", "beam_mode_indices", "carbody_modes",
            "shape_matrix"]
@@ -69,8 +66,9 @@ class CarbodyMode:
         +1 symmetric about the carbody centre, −1 antisymmetric, 0 neither [-].
     length : float
         Carbody length L [m].
-    spline : scipy.interpolate.CubicSpline or None
-        The interpolated shape of an imported mode; None for a beam mode (eq 2).
+    spline : railride.spline.NotAKnotSpline or None
+        The interpolated shape of an imported mode (the not-a-knot cubic spline through
+        its stations, as scipy's CubicSpline); None for a beam mode (eq 2).
     """
 
     index: int
@@ -80,7 +78,7 @@ class CarbodyMode:
     modal_damping: float
     symmetry: int
     length: float
-    spline: CubicSpline | None = None
+    spline: NotAKnotSpline | None = None
 
     def shape(self, x: ArrayLike, derivative: int = 0) -> np.ndarray:
         """Xₙ(x) or its slope Xₙ′(x) at abscissae ``x`` from the rear end [m].
@@ -104,7 +102,7 @@ class CarbodyMode:
         return np.asarray(self.spline(xs, nu=derivative))
 
 
-def _symmetry_of(spline: CubicSpline, length: float) -> int:
+def _symmetry_of(spline: NotAKnotSpline, length: float) -> int:
     x = np.asarray(spline.x)
     if abs(x[0] - (length - x[-1])) > SYMMETRY_TOLERANCE * length:
         return 0
@@ -118,10 +116,8 @@ def _symmetry_of(spline: CubicSpline, length: float) -> int:
 
 
 def _imported(i: int, mode: TabulatedMode, length: float) -> CarbodyMode:
-    from scipy.interpolate import CubicSpline  # imported modes only: 0.1 s of start-up
-
     omega = 2 * math.pi * mode.frequency
-    spline = CubicSpline(np.asarray(mode.x), np.asarray(mode.shape))
+    spline = NotAKnotSpline(mode.x, mode.shape)
     symmetry = _symmetry_of(spline, length)
     kind = {1: "symmetric ", -1: "antisymmetric ", 0: ""}[symmetry]
     return CarbodyMode(

@@ -6,10 +6,10 @@ same profile under both rails, as in the model), integrated by
 
 - **Continuous profile**: the detrended samples of the one segment
   (:mod:`railride.track.measured`) are joined by the not-a-knot cubic spline
-  (:class:`scipy.interpolate.CubicSpline`); η(s) and dη/ds are the spline and its
-  derivative, evaluated at each axle's exact position at every time sample, which is
-  what the integrator's cubic-Hermite input needs (value and time derivative
-  η̇ = V dη/ds at each sample). For a wavelength λ the spline's error is about
+  (:class:`railride.spline.NotAKnotSpline`, scipy's CubicSpline without its import); η(s)
+  and dη/ds are the spline and its derivative, evaluated at each axle's exact position at
+  every time sample, which is what the integrator's cubic-Hermite input needs (value and
+  time derivative η̇ = V dη/ds at each sample). For a wavelength λ the spline's error is about
   (5/384)(2πΔ/λ)⁴ of the amplitude at most (Δ the spacing): 1e-3 at λ = 3 m, 6e-5 at
   λ = 6 m for Δ = 0.25 m.
   The profile's band for the sampling check is (2Δ, length): the shortest wavelength the
@@ -40,12 +40,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicSpline
 
 from railride import validation as check
 from railride.errors import ParameterError
 from railride.model.assembly import VehicleModel
 from railride.model.vehicle import Vehicle
+from railride.spline import NotAKnotSpline
 from railride.timedomain.result import SimulationResult
 from railride.timedomain.simulate import _as_model, _run_in, simulate
 from railride.track.measured import MeasuredProfile
@@ -79,7 +79,7 @@ class SplineProfile:
     wavelength_band_m: tuple[float, float]
     source: str
     spectrum_name: str
-    _spline: CubicSpline = field(repr=False)
+    _spline: NotAKnotSpline = field(repr=False)
 
     def _positions(self, position_m: ArrayLike) -> NDArray[np.float64]:
         s = check.finite_array("position_m", position_m, "m", what="positions")
@@ -160,7 +160,7 @@ def spline_profile(profile: MeasuredProfile) -> SplineProfile:
     return SplineProfile(start_m=float(s[0]), end_m=float(s[-1]), spacing_m=profile.spacing_m,
                          wavelength_band_m=(2.0 * profile.spacing_m, length),
                          source=profile.source, spectrum_name=f"profile:{profile.source}",
-                         _spline=CubicSpline(s, level, bc_type="not-a-knot"))
+                         _spline=NotAKnotSpline(s, level))
 
 
 def simulate_on_profile(vehicle: Vehicle | VehicleModel, profile: MeasuredProfile,
