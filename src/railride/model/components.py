@@ -28,6 +28,7 @@ from railride.units import to_si
 
 __all__ = [
     "BEAM_KEYS",
+    "MAX_BENDING_MODES",
     "MIN_STATIONS",
     "Equipment",
     "TabulatedMode",
@@ -36,6 +37,13 @@ __all__ = [
     "component_changes",
     "split_components",
 ]
+
+MAX_BENDING_MODES = 50
+"""Most free–free beam modes a carbody may keep [-]. Mode n has βₙL ≈ (n − ½)π (eq 3) and a
+frequency ((n − ½)π / 4.730)² times the first one's (eq 11): the 50th mode kept (n = 51) of
+a carbody bending first at 3 Hz lies at 3.4 kHz, far beyond any comfort band, while each
+mode adds quadrature work growing with n (100 modes did not finish in 20 s; 10**300,
+from a sweep value of 1e300, overflowed range())."""
 
 BEAM_KEYS = ("bending_stiffness", "first_bending_frequency", "bending_damping",
              "first_bending_damping_ratio", "bending_modes")
@@ -256,9 +264,11 @@ def split_components(data: Any) -> tuple[Any, dict[str, Any]]:
             body["first_bending_damping_ratio"] = parsed[0].damping_ratio
         if "bending_modes" in body:
             count = body.pop("bending_modes")
-            if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            if (isinstance(count, bool) or not isinstance(count, int)
+                    or not 1 <= count <= MAX_BENDING_MODES):
                 raise ParameterError(f"carbody.bending_modes = {describe(count)}: expected "
-                                     "an integer >= 1 (2 = the paper's model)")
+                                     f"an integer from 1 to {MAX_BENDING_MODES} "
+                                     "(2 = the paper's model)")
             fields["bending_modes"] = count
     for section in ("secondary", "primary"):
         table = base.get(section)
@@ -284,9 +294,10 @@ def check_components(vehicle: Any) -> None:
         With ``bending_modes``, the series stiffnesses, ``carbody_modes`` and ``equipment``.
     """
     count = vehicle.bending_modes
-    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-        raise ParameterError(f"bending_modes = {describe(count)}: expected an integer >= 1 "
-                             "(2 = the paper's model)")
+    if (isinstance(count, bool) or not isinstance(count, int)
+            or not 1 <= count <= MAX_BENDING_MODES):
+        raise ParameterError(f"bending_modes = {describe(count)}: expected an integer from 1 "
+                             f"to {MAX_BENDING_MODES} (2 = the paper's model)")
     for section in ("secondary", "primary"):
         ks = getattr(vehicle, f"{section}_damper_series_stiffness")
         if not isinstance(ks, (int, float)) or isinstance(ks, bool) or not ks > 0:
