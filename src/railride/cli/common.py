@@ -359,7 +359,11 @@ def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
     if n > MAX_FREQUENCIES:
         raise click.BadParameter(f"{n}: expected at most {MAX_FREQUENCIES} points",
                                  param_hint="'--n'")
-    return np.linspace(fmin, fmax, n)
+    grid = np.linspace(fmin, fmax, n)
+    if not np.all(np.diff(grid) > 0):  # a band of a few ulps (5e-324 to 1e-323 Hz)
+        raise click.BadParameter(f"{fmax!r} Hz: expected a band from --fmin ({fmin!r} Hz) wide "
+                                 f"enough for {n} distinct frequencies", param_hint="'--fmax'")
+    return grid
 
 
 def _band_options(start_help: str, end_help: str) -> tuple[Callable[[F], F], ...]:

@@ -70,8 +70,9 @@ from railride.threads import one_blas_thread
 from railride.track.registry import track_spectrum
 from railride.track.spectra import TrackSpectrum
 
-__all__ = ["EN12299_METHODS", "EXACT_BELOW", "MAX_POINTS", "MEASURES", "MIN_POINTS",
-           "POINTS_PER_PERIOD", "EN12299Method", "Measure", "RideComfort", "ride_comfort"]
+__all__ = ["EN12299_METHODS", "EXACT_BELOW", "MAX_BAND_HZ", "MAX_POINTS", "MEASURES",
+           "MIN_BAND_WIDTH_HZ", "MIN_POINTS", "POINTS_PER_PERIOD", "EN12299Method", "Measure",
+           "RideComfort", "ride_comfort"]
 
 Measure = Literal["a_rms", "n_mv", "n_mv_en12299", "wz", "a_w_iso2631"]
 MEASURES: tuple[str, ...] = registry.RIDE_SELECTORS
@@ -86,6 +87,15 @@ MIN_POINTS = 257
 
 MAX_POINTS = 2**17 + 1
 """Largest grid before giving up with an AccuracyWarning [-]."""
+
+MAX_BAND_HZ = 1000.0
+"""Highest band end [Hz], as ``railride frf --fmax``: ride comfort ends at 80 Hz (EN 12299
+band limiting) and the model's rigid contact and bogie frames do not hold far above it; at
+1e300 Hz the equations of motion overflowed and the error blamed the vehicle."""
+
+MIN_BAND_WIDTH_HZ = 1e-6
+"""Narrowest band [Hz]: with fmax <= MAX_BAND_HZ, MAX_POINTS distinct frequencies still fit
+(a band 1e-13 Hz wide gave repeated grid points and an error about ``frequency_hz``)."""
 
 EN12299Method = Literal["interpolated", "exact"]
 EN12299_METHODS: tuple[str, ...] = ("interpolated", "exact")
@@ -313,6 +323,13 @@ def _check_band(band_hz: Sequence[float]) -> tuple[float, float]:
         raise validation.error("band_hz", band_hz, "(fmin, fmax) in Hz") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
         raise validation.error("band_hz", band_hz, "0 <= fmin < fmax (finite, Hz)")
+    hint = ("the model is a low-frequency ride model (rigid wheel-rail contact and bogie "
+            "frames); ride comfort ends at 80 Hz")
+    if hi > MAX_BAND_HZ:
+        raise validation.error("band_hz", band_hz, f"fmax <= {MAX_BAND_HZ:g} Hz", hint=hint)
+    if hi - lo < MIN_BAND_WIDTH_HZ:
+        raise validation.error("band_hz", band_hz, f"fmax - fmin >= {MIN_BAND_WIDTH_HZ:g} Hz",
+                               hint="a narrower band leaves no room for the integration grid")
     return lo, hi
 
 
