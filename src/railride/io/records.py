@@ -68,7 +68,7 @@ from railride.timedomain.evaluate import (
 )
 
 __all__ = ["ACCELERATION_UNITS", "AXES", "CHUNK_BYTES", "FS_AGREEMENT_TOLERANCE",
-           "MAX_SAMPLE_RATE_HZ",
+           "MAX_LINE_BYTES", "MAX_SAMPLE_RATE_HZ",
            "SIMULATION_COLUMNS", "SIMULATION_VERTICAL_COLUMN", "STANDARD_GRAVITY_M_S2",
            "TIME_UNIFORMITY_TOLERANCE", "TIME_UNITS", "AccelerationRecord", "Axis",
            "FileEvaluation", "RecordInfo", "column_unit", "evaluate_file",
@@ -443,6 +443,8 @@ def _open(path: Path) -> BinaryIO:
 
 CHUNK_BYTES = 1 << 20
 """Bytes of the file decoded and parsed at a time by :func:`evaluate_file` (1 MiB) [-]."""
+MAX_LINE_BYTES = 1 << 20
+"""Longest line read (1 MiB) [-]: beyond it the file is not a CSV text (/dev/zero)."""
 
 _UNCLEAN_BYTES = (b"#", b"\r", b"\f", b"\v")
 """Bytes that send a block to the slow path: a comment, a CR, a form feed, a vertical tab."""
@@ -552,6 +554,9 @@ def _blocks(path: Path) -> Iterator[_Block]:
             if raw:
                 cut = data.rfind(b"\n") + 1
                 if cut == 0:
+                    if len(data) > MAX_LINE_BYTES:  # /dev/zero, a binary file: no line ends
+                        raise DataFileError(f"{path}: line {line_no}: no line break in "
+                                            f"{len(data)} bytes; expected a CSV text file")
                     rest = data
                     continue
                 data, rest = data[:cut], data[cut:]

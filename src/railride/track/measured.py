@@ -319,9 +319,12 @@ def read_profile_csv(path: str | os.PathLike[str]) -> MeasuredProfile:
         what was expected.
     """
     file = Path(path)
-    if not file.is_file():
-        raise check.error(str(file), check.MISSING, "an existing CSV file of a profile",
-                          hint="the file does not exist", kind=DataFileError)
+    if not file.is_file():  # a directory or a device is named as such, not as missing
+        found = ("a directory" if file.is_dir() else "not a regular file" if file.exists()
+                 else check.MISSING)
+        raise check.error(str(file), found, "an existing CSV file of a profile",
+                          hint="the file does not exist" if found is check.MISSING else None,
+                          kind=DataFileError)
     try:
         text = file.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:
