@@ -382,12 +382,15 @@ def check_samples(duration_s: float, run_in_s: float, fs_hz: float) -> None:
     """
     steps = (run_in_s + duration_s) * fs_hz
     if steps > MAX_SAMPLES:
+        longest_s = MAX_SAMPLES / fs_hz - run_in_s
+        advice = (f"split the record into runs of at most {longest_s:.6g} s with different "
+                  "seeds, or lower fs_hz" if longest_s > 0 else  # the run-in alone is too long
+                  f"the run-in alone is too long: lower fs_hz below "
+                  f"{MAX_SAMPLES / run_in_s:.6g} Hz")
         raise ParameterError(
             f"duration_s = {duration_s!r} s: expected (run-in {run_in_s:.4g} s + duration) x "
             f"{fs_hz:g} Hz <= {MAX_SAMPLES} samples; it gives {steps:.4g} (memory about "
-            f"{steps * 500 / 1e9:.3g} GB); split the record into runs of at most "
-            f"{max(MAX_SAMPLES / fs_hz - run_in_s, 0.0):.6g} s with different seeds, or lower "
-            "fs_hz")
+            f"{steps * 500 / 1e9:.3g} GB); {advice}")
 
 
 def simulate(vehicle: Vehicle | VehicleModel, profile: TrackProfileLike, speed_m_s: float, *,
