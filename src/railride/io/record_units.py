@@ -15,18 +15,27 @@ References
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Literal
 
 from railride import validation
 from railride.errors import DataFileError
 
-__all__ = ["ACCELERATION_UNITS", "STANDARD_GRAVITY_M_S2", "TIME_UNITS", "column_unit",
-           "factor_to_si", "is_time_column"]
+__all__ = ["ACCELERATION_UNITS", "STANDARD_GRAVITY_M_S2", "TIME_UNITS",
+           "UNLABELLED_MAX_RMS_M_S2", "check_unlabelled_rms", "column_unit", "factor_to_si",
+           "is_time_column"]
 
 
 STANDARD_GRAVITY_M_S2 = 9.80665
 """Standard gravity g_n, the value of the unit ``g`` in a column header [m s⁻²]."""
+
+UNLABELLED_MAX_RMS_M_S2 = STANDARD_GRAVITY_M_S2
+"""Largest RMS (about its mean) of a column read in m s⁻² because its header names no unit
+[m s⁻²]: 1 g RMS on a carbody floor is some fifty times EN 12299's "very uncomfortable"
+(N_MV 5 at about 0.8 m s⁻²); a record in mm s⁻² read as m s⁻² lands far beyond it. A
+column whose header states its unit (``az [m/s^2]``) is taken as stated."""
 
 ACCELERATION_UNITS: dict[str, float] = {
     "m/s2": 1.0, "ms-2": 1.0, "mm/s2": 1e-3, "mms-2": 1e-3, "cm/s2": 1e-2, "cms-2": 1e-2,
@@ -137,3 +146,30 @@ def is_time_column(name: str) -> bool:
     lowered = base.lower()
     return lowered == "time_s" or lowered.startswith("time") or (
         lowered == "t" and unit is not None)
+
+
+def check_unlabelled_rms(path: Path, mean_squares: Mapping[str, float]) -> None:
+    """Refuse a column without a unit whose RMS no carbody ride has (a unit mistake).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The record (for the message).
+    mean_squares : mapping of str to float
+        Column header -> its mean square about its mean, read in m s⁻² [(m s⁻²)²].
+
+    Raises
+    ------
+    DataFileError
+        If a header names no unit and its RMS exceeds :data:`UNLABELLED_MAX_RMS_M_S2`.
+    """
+    for name, mean_square in mean_squares.items():
+        rms = math.sqrt(mean_square)
+        if column_unit(name)[1] is not None or rms <= UNLABELLED_MAX_RMS_M_S2:
+            continue
+        raise validation.error(
+            f"{path}: column {name!r}: RMS", rms, f"at most {UNLABELLED_MAX_RMS_M_S2:g} "
+            "m/s^2 (1 g) for a column read in m/s^2 because its header names no unit",
+            unit="m/s^2", hint=f"{rms / STANDARD_GRAVITY_M_S2:.3g} g RMS is beyond any "
+            f"carbody's ride: a record in mm/s^2 or cm/s^2? Name the unit in the header, "
+            f"e.g. '{name} [mm/s^2]', '{name} [g]' or '{name} [m/s^2]'", kind=DataFileError)

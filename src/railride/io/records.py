@@ -18,7 +18,7 @@ selected columns, so other columns may hold anything (text, empty cells). A unit
 selected column's header is converted to m s⁻² (``az [g]``, ``az [mm/s^2]``,
 ``acc_z_m_s2``; :data:`ACCELERATION_UNITS`, g = 9.80665 m s⁻²) or to s for the time column
 (``time [s]``, ``t [ms]``, ``time_ms``; :data:`TIME_UNITS`), and any other unit is refused;
-a header without a unit is read in m s⁻² (s). A UTF-8 byte-order mark is accepted.
+a header without a unit is read in m s⁻² (s), refused above 1 g RMS; a UTF-8 BOM is accepted.
 :func:`read_acceleration_csv` reads a whole file into memory as it is (no conversion).
 
 :func:`evaluate_file` sends the vertical column (default ``centre_acc_m_s2``, as written by
@@ -56,6 +56,7 @@ from railride.io.record_units import (
     ACCELERATION_UNITS,
     STANDARD_GRAVITY_M_S2,
     TIME_UNITS,
+    check_unlabelled_rms,
     column_unit,
     factor_to_si,
     is_time_column,
@@ -924,6 +925,8 @@ def evaluate_file(path: str | Path, *, fs_hz: float | None = None,
     if accumulator is None:
         raise DataFileError(f"{path}: column {names[j_time or 0]!r}: the last time is not "
                             "after the first; expected strictly increasing times")
+    check_unlabelled_rms(path, {names[j]: accumulator.weighted_mean_square(_AXIS_OF[a], None)
+                                for a, j in index.items()})  # a unit mistake refused here
     info = RecordInfo(path=path, names=names, fs_hz=fs,
                       time_column=None if j_time is None else names[j_time], n_samples=n,
                       units=units)
