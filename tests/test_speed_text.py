@@ -24,6 +24,10 @@ def test_the_three_forms_in_m_s():
     ("300:20:10", "expected finite START <= STOP and STEP > 0"),
     ("0,80", "expected a positive number"),
     ("nan", "expected a positive number"),
+    ("1_60", "'1_60' in '1_60': expected numbers in km/h"),      # float() reads 160
+    ("80,1_60", "'1_60' in '80,1_60': expected numbers in km/h"),
+    ("20:3_00:10", "expected START:STOP:STEP"),
+    ("١٦٠", "expected numbers in km/h"),                # Arabic-Indic 160
     ("2000", "expected 1 to"),
     ("1:1200:0.1", "gives 11991 speeds: expected at most 10000"),
 ])

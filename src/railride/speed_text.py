@@ -1,8 +1,10 @@
 """Speeds as a user types them: one value, a list ``V1,V2,...`` or a range ``START:STOP:STEP``.
 
 The one parser of speed text [km/h], used by the command line (``--speed``) and by study
-files (``speeds = "60:300:20"``). Each value is checked in km/h, as typed (a check in
-m/s would report a number the user never wrote), against the speed range of
+files (``speeds = "60:300:20"``). Numbers are ASCII decimals as in a quantity string
+(:mod:`railride.units`): ``float`` would also read ``1_60`` as 160 and Arabic-Indic digits.
+Each value is checked in km/h, as typed (a check in m/s would report a number the user
+never wrote), against the speed range of
 :mod:`railride.validation`. Errors are :class:`SpeedTextError`, whose ``message`` is the
 reason without a field name, so that each caller names the field its own way (the command
 line names the option, a study file its key).
@@ -55,11 +57,18 @@ def checked_kmh(speed_kmh: float) -> float:
     return speed_kmh
 
 
+def _number(text: str) -> float:
+    """``float(text)`` for ASCII text without ``_`` (ValueError otherwise) [km/h]."""
+    if "_" in text or not text.isascii():
+        raise ValueError(text)
+    return float(text)
+
+
 def _listed(text: str) -> list[float]:
     values = []
     for item in text.split(","):
         try:
-            values.append(float(item))
+            values.append(_number(item))
         except ValueError:
             raise SpeedTextError(f"{item.strip()!r} in {text!r}: expected numbers in km/h "
                                  "separated by commas") from None
@@ -68,7 +77,7 @@ def _listed(text: str) -> list[float]:
 
 def _ranged(text: str, max_count: int) -> list[float]:
     try:
-        start, stop, step = (float(p) for p in text.split(":"))
+        start, stop, step = (_number(p) for p in text.split(":"))
     except ValueError:
         raise SpeedTextError(f"{text!r}: expected START:STOP:STEP in km/h, e.g. "
                              "20:300:10") from None
