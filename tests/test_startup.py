@@ -231,3 +231,28 @@ def test_a_progress_bar_on_a_terminal_only(tmp_path: Path, args: list[str]) -> N
     assert run.returncode == 0, shown
     assert ("ride comfort" if args[0] == "comfort" else "simulate:") in shown, shown
     assert "100%" in shown, shown
+
+
+def test_the_script_entry_point_is_run() -> None:
+    import tomllib
+
+    project = tomllib.loads((Path(SRC).parent / "pyproject.toml").read_text(encoding="utf-8"))
+    assert project["project"]["scripts"]["railride"] == "railride.__main__:run"
+
+
+def test_ctrl_c_while_the_command_line_loads_is_one_line() -> None:
+    # a KeyboardInterrupt raised by the import of click (Ctrl-C in the first ~50 ms, while
+    # the command line's modules load): "railride: aborted", exit 1, no traceback
+    probe = ("import sys\n"
+             "class Interrupt:\n"
+             "    def find_spec(self, name, path=None, target=None):\n"
+             "        if name == 'click':\n"
+             "            raise KeyboardInterrupt\n"
+             "sys.meta_path.insert(0, Interrupt())\n"
+             "from railride.__main__ import run\n"
+             "sys.exit(run())\n")
+    env = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    run = subprocess.run([sys.executable, "-c", probe, "--version"], capture_output=True,
+                         text=True, env=env, timeout=60, check=False)
+    assert run.returncode == 1
+    assert run.stderr == "railride: aborted\n"

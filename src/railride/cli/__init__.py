@@ -147,7 +147,7 @@ def _run(args: list[str]) -> int:
         return 2
     try:
         result = cli.main(args=args, prog_name="railride", standalone_mode=False)
-    except click.exceptions.Abort:
+    except (click.exceptions.Abort, KeyboardInterrupt):  # Ctrl-C, inside click or not
         click.echo("railride: aborted", err=True)
         return 1
     except click.ClickException as exc:
