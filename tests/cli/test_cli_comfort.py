@@ -152,3 +152,13 @@ def test_help_lists_the_measures_of_the_registry(capsys):
         code, out, _ = run(capsys, command, "--help")
         assert code == 0
         assert all(m.name in out for m in measures), command
+
+
+def test_a_long_range_above_the_plausible_speeds_warns_once(capsys):
+    # 700 speeds up to 1200 km/h: the pipeline checks them again block by block, under two
+    # field names (speed, speed_m_s); the line, once, names the largest
+    code, out, err = run(capsys, "comfort", "--speed", "500:1200:1", "--json")
+    assert code == 0 and json.loads(out)
+    lines = [line for line in err.splitlines() if line.startswith("railride: warning:")]
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("railride: warning: speed = 333.333") and "1200 km/h" in lines[0]

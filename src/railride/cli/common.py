@@ -108,17 +108,25 @@ def show_warning(message: Warning | str, category: type[Warning], filename: str,
 
     Installed as :func:`warnings.showwarning` by :func:`railride.cli.main`; Python's raw
     ``file:line: Category: message`` format names our source files, not the user's input.
-    A message repeated in one run (the same value checked by several stages, under another
-    name) is shown once.
+    A message repeated in one run is shown once: the same value checked by several stages
+    under another name; and a plausibility bound, once whatever the value (the speeds of a
+    long range, checked again block by block under two names: the first line, over all
+    the speeds, names the largest).
     """
+    from railride.errors import PlausibilityWarning  # light: errors imports nothing heavy
+
     text = one_line(str(message))
     ctx = click.get_current_context(silent=True)
     if ctx is not None:  # one line per message and run: stages check the same value again
         shown = ctx.find_root().meta.setdefault("railride.warnings_shown", set())
-        body = text.partition(" = ")[2] or text
-        if body in shown:
+        body = text.partition(" = ")[2]
+        keys: set[str | tuple[str, str]] = {body or text}
+        requirement = body.partition(": expected ")[2].partition(";")[0]
+        if requirement and issubclass(category, PlausibilityWarning):
+            keys.add(("plausibility", requirement))
+        if keys & shown:
             return
-        shown.add(body)
+        shown.update(keys)
     click.echo(f"railride: warning: {text}", err=True)
 
 
