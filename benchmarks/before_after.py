@@ -12,9 +12,11 @@ call alone where the row is one [s], and the peak resident memory of the process
 The rows are the "what it must deliver" figures of issue 11: the comfort map over 1001
 speeds (by measure group and for the command), EN 12299 memory over 100/300/1001 speeds,
 start-up, ``modes``/``frf``, a 100 × 100 sweep, a 1200 s simulation written as CSV and the
-evaluation of a 30 min, 200 Hz record. Rows marked "new only" are too costly on the old
-tree (10 000 speeds: ≈ 10 GB there; the 100 × 100 sweep: ≈ 220 s there) and are run on
-the new tree only.
+evaluation of a 30 min, 200 Hz record; then the same simulation to Parquet, and ``modes``
+and ``simulate`` of the general vehicle of tests/report/data (10 imported FE modes, unit
+strings). Rows marked "new only" are too costly on an old tree of 0.1 (10 000 speeds:
+≈ 10 GB there; the 100 × 100 sweep: ≈ 220 s there) and are run on the new tree only,
+unless ``--both`` (for an old tree as fast as the new).
 """
 
 from __future__ import annotations
@@ -28,6 +30,9 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+GENERAL_VEHICLE = Path(__file__).resolve().parents[1] / "tests" / "report" / "data" / "general.toml"
+"""A general vehicle: 10 modes imported from an FE table, equipment, unit strings."""
 
 LIB = """
 import sys, time, numpy as np
@@ -83,6 +88,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", type=Path, default=None)
     ap.add_argument("--only", default="", help="comma-separated row keys to run")
+    ap.add_argument("--both", action="store_true",
+                    help="run the rows marked new only on the old tree as well")
     args = ap.parse_args()
     py = sys.executable
     work = Path(tempfile.mkdtemp(prefix="rr-before-after-"))
@@ -129,7 +136,18 @@ def main() -> None:
           "--seed", "1", "-o", out("run.csv"), "--force"], False),
         ("evaluate", "railride evaluate of a 30 min, 200 Hz record",
          [*rr, "evaluate", str(rec)], False),
+        ("simulate_parquet", "railride simulate, the same run -o run.parquet",
+         [*rr, "simulate", "--speed", "160", "--duration", "1200", "--fs", "200",
+          "--seed", "1", "-o", out("run.parquet"), "--force"], False),
+        ("modes_general", "railride modes, general vehicle (10 imported modes, unit strings)",
+         [*rr, "modes", str(GENERAL_VEHICLE)], False),
+        ("simulate_general", "railride simulate, general vehicle, 1200 s at 200 Hz -o run.csv",
+         [*rr, "simulate", str(GENERAL_VEHICLE), "--speed", "160", "--duration", "1200",
+          "--fs", "200", "--seed", "1", "-o", out("run_general.csv"), "--force"], False),
     ]
+    if args.both:  # the new-only rows on the old tree too (an old tree as fast as the new)
+        rows = [(key, label.replace(" (new only)", ""), argv, False)
+                for key, label, argv, _ in rows]
     only = {k for k in args.only.split(",") if k}
     results = []
     print(f"# {machine()}, {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
