@@ -41,11 +41,11 @@ from typing import IO, Any
 import numpy as np
 
 from railride import validation
-from railride.errors import ParameterError
+from railride.errors import DataFileError, ParameterError
 from railride.threads import map_in_two_threads
 
 __all__ = ["CSV_NUMBER_FORMAT", "RECORD_DIGITS", "check_output", "format_record_rows",
-           "safe_output",
+           "read_text_file", "safe_output",
            "table_columns", "write_csv", "write_parquet", "write_record_csv",
            "write_record_table", "write_table"]
 
@@ -276,6 +276,36 @@ def safe_output(path: str | os.PathLike[str], *, overwrite: bool = False,
                     or (exc.filename is None and exc.errno in _WRITE_ERRNOS)):
                 raise _renamed(exc, path) from None
             raise
+
+
+def read_text_file(path: str | os.PathLike[str], what: str) -> tuple[Path, str]:
+    """The path and UTF-8 text (a byte-order mark dropped) of an existing regular file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    what : str
+        What it should be, for the message (e.g. ``"a CSV file of a track spectrum"``).
+
+    Raises
+    ------
+    DataFileError
+        Naming a directory or a device as such, a missing file as missing, and a file
+        that cannot be read or is not UTF-8 text.
+    """
+    file = Path(path)
+    if not file.is_file():  # a directory or a device is named as such, not as missing
+        found = ("a directory" if file.is_dir() else "not a regular file" if file.exists()
+                 else validation.MISSING)
+        raise validation.error(str(file), found, f"an existing {what}",
+                               hint="the file does not exist" if found is validation.MISSING
+                               else None, kind=DataFileError)
+    try:
+        return file, file.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise validation.error(str(file), "(unreadable)", "a CSV file of UTF-8 text",
+                               hint=str(exc), kind=DataFileError) from exc
 
 
 def _check_table_shape(header: Sequence[str], columns: Sequence[np.ndarray]) -> None:

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from railride import units
 from railride import validation as check
 from railride.errors import DataFileError, ParameterError
+from railride.io.files import read_text_file
 from railride.io.records import column_unit
 
 __all__ = [
@@ -318,18 +319,7 @@ def read_profile_csv(path: str | os.PathLike[str]) -> MeasuredProfile:
         :func:`measured_profile`. The message names the file, the line, the value and
         what was expected.
     """
-    file = Path(path)
-    if not file.is_file():  # a directory or a device is named as such, not as missing
-        found = ("a directory" if file.is_dir() else "not a regular file" if file.exists()
-                 else check.MISSING)
-        raise check.error(str(file), found, "an existing CSV file of a profile",
-                          hint="the file does not exist" if found is check.MISSING else None,
-                          kind=DataFileError)
-    try:
-        text = file.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise check.error(str(file), "(unreadable)", "a CSV file of UTF-8 text",
-                          hint=str(exc), kind=DataFileError) from exc
+    file, text = read_text_file(path, "CSV file of a profile")
     factors: tuple[float, float] | None = None
     data: list[str] = []
     rows: list[int] = []

@@ -20,6 +20,7 @@ import numpy as np
 
 from railride import validation as check
 from railride.errors import AccuracyWarning, DataFileError
+from railride.io.files import read_text_file
 from railride.track import constants as const
 from railride.track.spectra import (
     FrequencyUnit,
@@ -231,18 +232,7 @@ def read_track_spectrum_csv(
     .. [1] M. Dumitriu, J. Eng. Sci. Technol. Rev., vol. 8, no. 4, pp. 24-31, 2015.
     """
     check.boolean("extrapolate", extrapolate)
-    file = Path(path)
-    if not file.is_file():  # a directory or a device is named as such, not as missing
-        found = ("a directory" if file.is_dir() else "not a regular file" if file.exists()
-                 else check.MISSING)
-        raise check.error(str(file), found, "an existing CSV file of a track spectrum",
-                          hint="the file does not exist" if found is check.MISSING else None,
-                          kind=DataFileError)
-    try:
-        text = file.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise check.error(str(file), "(unreadable)", "a CSV file of UTF-8 text",
-                          hint=str(exc), kind=DataFileError) from exc
+    file, text = read_text_file(path, "CSV file of a track spectrum")
 
     header: tuple[FrequencyUnit, FrequencyUnit, float, Sidedness | None] | None = None
     header_line = 0
