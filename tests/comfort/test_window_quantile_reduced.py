@@ -73,21 +73,13 @@ def _random_spectra(count: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return f, g
 
 
-def test_reduced_and_full_eigenvalue_paths_agree_on_vehicle_spectra():
-    f, g = _vehicle_spectra()
+@pytest.mark.parametrize("kind", ["vehicle", "random"])
+def test_reduced_and_full_eigenvalue_paths_agree(kind):
+    f, g = _vehicle_spectra() if kind == "vehicle" else _random_spectra(200, seed=11)
     reduced = wq.window_rms_quantile(f, g, T, P)
     full = wq._window_rms_quantile(f, g, T, P, method="eigvalsh")
     d = np.abs(reduced / full - 1.0)
-    print(f"{g.shape[0]} vehicle spectra: largest {d.max():.2e}, median {np.median(d):.2e}")
-    assert_allclose(reduced, full, rtol=METHOD_RTOL, atol=0.0)
-
-
-def test_reduced_and_full_eigenvalue_paths_agree_on_random_spectra():
-    f, g = _random_spectra(200, seed=11)
-    reduced = wq.window_rms_quantile(f, g, T, P)
-    full = wq._window_rms_quantile(f, g, T, P, method="eigvalsh")
-    d = np.abs(reduced / full - 1.0)
-    print(f"{g.shape[0]} random spectra: largest {d.max():.2e}, median {np.median(d):.2e}")
+    print(f"{g.shape[0]} {kind} spectra: largest {d.max():.2e}, median {np.median(d):.2e}")
     assert_allclose(reduced, full, rtol=METHOD_RTOL, atol=0.0)
 
 
@@ -153,6 +145,17 @@ def test_factor_form_of_the_halves_is_exact():
                     atol=1e-13 * lam_engine.sum())
 
 
+def _full_trace_and_tail(f, g, n):
+    """The full eigen-summary, each half's trace and the spectra's weight on the basis tail."""
+    w = trapezoid_weights(f)
+    low = f <= n / (4.0 * T)
+    basis = bb.band_limited_basis(f[low], w[low], T, n)
+    full = wq._full_summary(f, g, T, n)
+    trace = full[0].sum(axis=-1) + full[1]
+    gnu = np.maximum(g[:, low] @ basis.even_tail, g[:, low] @ basis.odd_tail)
+    return full, trace, gnu
+
+
 def test_error_bound_holds_and_is_small():
     # the a-posteriori bound of the kept eigenvalues against their true error, on spectra
     # with content up to the band edge n/(4T) (where the dropped basis vectors live)
@@ -160,12 +163,7 @@ def test_error_bound_holds_and_is_small():
     edge = np.exp(-0.5 * ((f - 12.5) / 0.2) ** 2)
     g = np.concatenate([g, g + 50.0 * edge, 1e-3 + edge[None, :]])
     n = 256
-    w = trapezoid_weights(f)
-    low = f <= n / (4.0 * T)
-    basis = bb.band_limited_basis(f[low], w[low], T, n)
-    full = wq._full_summary(f, g, T, n)
-    trace = full[0].sum(axis=-1) + full[1]
-    gnu = np.maximum(g[:, low] @ basis.even_tail, g[:, low] @ basis.odd_tail)
+    full, trace, gnu = _full_trace_and_tail(f, g, n)
     reduced = wq._reduced_summary(f, g, T, n)
     bound = wq._reduction_bound(trace, gnu, reduced[0][:, -1])
     err = np.abs(reduced[0] - full[0]).max(axis=-1)
@@ -182,12 +180,7 @@ def test_spectra_outside_the_bound_are_solved_in_full():
     f, g = _random_spectra(4, seed=9)
     g = np.concatenate([g, np.exp(-0.5 * ((f - 12.7) / 0.02) ** 2)[None, :]])
     n = 256
-    w = trapezoid_weights(f)
-    low = f <= n / (4.0 * T)
-    basis = bb.band_limited_basis(f[low], w[low], T, n)
-    full = wq._full_summary(f, g, T, n)
-    trace = full[0].sum(axis=-1) + full[1]
-    gnu = np.maximum(g[:, low] @ basis.even_tail, g[:, low] @ basis.odd_tail)
+    full, trace, gnu = _full_trace_and_tail(f, g, n)
     bound = wq._reduction_bound(trace, gnu, full[0][:, -1])    # θ_k <= λ_k: larger still
     assert bound[-1] > wq._REDUCTION_RTOL * trace[-1]       # the case this test is about
     reduced = wq._reduced_summary(f, g, T, n)

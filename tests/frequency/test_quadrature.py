@@ -126,6 +126,11 @@ def test_refinement_is_bounded_by_max_level():
     assert np.all(np.isfinite(out.values))
 
 
+def _recorder(seen, key):
+    """An on_converged hook that records (converged cases, grid size, values) under key."""
+    return lambda c, f, y: seen[key].append((c.copy(), f.size, y.copy()))
+
+
 @pytest.mark.parametrize("max_elements", [6_000_000, 700])
 def test_midpoints_reuse_the_coarse_grid_with_the_same_numbers(max_elements):
     # with ``midpoints`` a refining case is asked only for the new (odd) points: the same
@@ -154,14 +159,11 @@ def test_midpoints_reuse_the_coarse_grid_with_the_same_numbers(max_elements):
 
     seen: dict[str, list] = {"plain": [], "reuse": []}
 
-    def hook(key):
-        return lambda c, f, y: seen[key].append((c.copy(), f.size, y.copy()))
-
     start = np.array([6, 6, 7, 5, 6])
     ref = integrate_band(plain, start, band, rtol=1e-7, max_level=22, max_elements=max_elements,
-                         on_converged=hook("plain"))
+                         on_converged=_recorder(seen, "plain"))
     out = integrate_band(full, start, band, rtol=1e-7, max_level=22, max_elements=max_elements,
-                         on_converged=hook("reuse"), midpoints=mid)
+                         on_converged=_recorder(seen, "reuse"), midpoints=mid)
     for a, b in [(ref.values, out.values), (ref.rel_error, out.rel_error),
                  (ref.n_points, out.n_points)]:
         assert np.array_equal(a, b)
@@ -199,14 +201,11 @@ def test_weighted_integrands_give_the_plain_results_without_forming_them(max_ele
 
     seen: dict[str, list] = {"plain": [], "weighted": []}
 
-    def hook(key):
-        return lambda c, f, y: seen[key].append((c.copy(), f.size, y.copy()))
-
     start = np.array([6, 6, 7, 5, 6])
     ref = integrate_band(plain, start, band, rtol=1e-7, max_level=22, max_elements=max_elements,
-                         on_converged=hook("plain"))
+                         on_converged=_recorder(seen, "plain"))
     out = integrate_band(factor, start, band, rtol=1e-7, max_level=22,
-                         max_elements=max_elements, on_converged=hook("weighted"),
+                         max_elements=max_elements, on_converged=_recorder(seen, "weighted"),
                          midpoints=factor, weights=weights)
     assert np.array_equal(ref.n_points, out.n_points)
     # both sum their n non-negative terms one after the other in different orders: each
